@@ -52,8 +52,8 @@ pub enum DynamicsError {
     },
 }
 
-/// External inputs at one instant.
-#[derive(Debug, Clone, Copy)]
+/// External inputs at one instant (`Inputs::default()`: none).
+#[derive(Debug, Clone, Copy, Default)]
 pub struct Inputs<'a> {
     /// Neural excitation per muscle, in [0, 1] (model muscle order).
     pub excitations: &'a [f64],
