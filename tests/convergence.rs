@@ -58,7 +58,7 @@ const URDF: &str = r#"<?xml version="1.0"?>
 </robot>
 "#;
 
-const NO_INPUTS: Inputs<'static> = Inputs { excitations: &[], joint_torques: &[] };
+const NO_INPUTS: Inputs<'static> = Inputs { excitations: &[], joint_torques: &[], prescribed: &[] };
 
 /// Uniform cantilever (gravity +y, axis x, bending y, no damping) with `n`
 /// elements and an optional tip point mass (`J = 0`).
@@ -82,6 +82,7 @@ fn cantilever(n: usize, tip_mass: Option<f64>) -> Model {
          \x20   surface_distance: 0.007\n\
          \x20   elements: {n}\n\
          \x20   damping: 0.0\n\
+         \x20   geometric_stiffening: false\n\
          {tip}"
     );
     let model =
@@ -279,7 +280,7 @@ impl OdeSystem for Driven<'_> {
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
         let tq = [self.torque(t)];
         self.d
-            .derivatives(y, Inputs { excitations: &[], joint_torques: &tq }, dy)
+            .derivatives(y, Inputs { excitations: &[], joint_torques: &tq, prescribed: &[] }, dy)
             .map_err(|e| RhsError::new(e.to_string()))
     }
 }

@@ -25,7 +25,7 @@ impl OdeSystem for Sys<'_> {
     }
     fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
         self.d
-            .derivatives(y, Inputs { excitations: &self.exc, joint_torques: &[] }, dy)
+            .derivatives(y, Inputs { excitations: &self.exc, joint_torques: &[], prescribed: &[] }, dy)
             .map_err(|e| RhsError::new(e.to_string()))
     }
 }

@@ -86,7 +86,7 @@ fn one_element_forearm_matches_the_papers_equations() {
         let torque = 20.0 * lcg(&mut seed);
         let y = [q[0], q[1], q[2], s[0], s[1], s[2]];
         let (m, f) = dynamics
-            .mass_and_forcing(&y, Inputs { excitations: &[], joint_torques: &[torque] })
+            .mass_and_forcing(&y, Inputs { excitations: &[], joint_torques: &[torque], prescribed: &[] })
             .expect("assembles");
         let (mp, fp) = paper.equations(q, s, torque);
         // Round-off: every entry is a sum of O(10) terms of magnitude up to

@@ -29,7 +29,7 @@ fn hanging_forearm_released_from_rest_carries_exactly_its_weight() {
     let mut d = Dynamics::new(&model);
     let mut dy = vec![0.0; y.len()];
     for torque in [0.0, 15.0, -40.0] {
-        d.derivatives(&y, Inputs { excitations: &[0.0; 3], joint_torques: &[torque] }, &mut dy).unwrap();
+        d.derivatives(&y, Inputs { excitations: &[0.0; 3], joint_torques: &[torque], prescribed: &[] }, &mut dy).unwrap();
         let (f, _) = d.joint_reactions(&y)[elbow];
         // Sums of a few terms of size ~100 N: round-off ~1e-13 N.
         assert!((f.z - weight).abs() < 1e-9, "vertical reaction {} N, weight {weight} N (torque {torque})", f.z);
@@ -55,7 +55,7 @@ fn reaction_moment_about_a_free_axis_is_the_actuation_torque() {
         let y = sinew_dynamics::initial_state(&model, &q, &u, &act).unwrap();
         let exc = [1.0, 0.3, 0.0];
         let mut dy = vec![0.0; y.len()];
-        d.derivatives(&y, Inputs { excitations: &exc, joint_torques: &[] }, &mut dy).unwrap();
+        d.derivatives(&y, Inputs { excitations: &exc, joint_torques: &[], prescribed: &[] }, &mut dy).unwrap();
         let tau = d.ws.joint_torque[0];
         let (_, m) = d.joint_reactions(&y)[elbow];
         // Moments up to ~1e2 N m: agreement to 1e-9 N m is round-off.

@@ -13,6 +13,10 @@ name: forearm
 urdf: forearm.urdf
 gravity: [0.0, 0.0, -9.81]        # m/s², world z up (sure)
 
+# The paper stops the elbow with eq. 2.14's passive moment alone; the URDF <limit> (0 .. 130°)
+# is documentation here, not a hard stop.
+joint_limits: { enforce: false }
+
 flexible_links:
   - link: forearm
     length: 0.27                  # m, elbow to wrist/hand load point; de Leva ≈ 0.27 m forearm (uncertain ±0.02)
@@ -26,6 +30,10 @@ flexible_links:
     damping: 260.0                # N s/m², MODELLING CHOICE: ≈5 % damping ratio of the first bending mode
                                   #   (≈4 Hz with the 10 kg load); the paper uses γ but gives no value
     yield_strain: 0.008           # -, cortical bone tensile yield ≈ 0.7–0.8 % (bone, uncertain)
+    geometric_stiffening: false   # the paper's printed model is the conventional linear one, without
+                                  #   axial-load / centrifugal stiffening (ERRATA); kept off to reproduce it.
+                                  #   (With it on, the 10 kg load's tension raises the first locked
+                                  #   frequency by a few per cent: see tests/stiffening.rs.)
     tip_body:
       mass: 10.0                  # kg, the paper's 10 kg load (sure)
       inertia: 0.01               # kg m² about the tip point: MODELLING CHOICE, a compact load taken as a

@@ -23,8 +23,10 @@
 
 mod beam;
 mod error;
+mod field;
 mod modal;
 
 pub use beam::{HermiteBeam, ShapeEntry, ShapeRow};
 pub use error::BeamError;
+pub use field::{LinearEntry, LinearRow};
 pub use modal::{Modes, natural_frequencies};

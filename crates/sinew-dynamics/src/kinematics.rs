@@ -6,11 +6,12 @@
 //! when `u̇ = 0`), so that `α = Ω u̇ + α̃` and `a = V u̇ + ã`.
 //!
 //! A child of a flexible link is attached at a station `x_s` along the beam; it
-//! translates with the deflection `w(x_s)` along the bending direction and
-//! rotates with the slope `w'(x_s)` about the bending normal (paper §2: the tip
-//! body "rotates by q1 + q3").
+//! translates with the deflections (and the axial shortening and stretch) at
+//! `x_s` and rotates with the slopes and the twist there (paper §2: the tip
+//! body "rotates by q1 + q3"); see [`sinew_model::FlexibleLink`].
 
-use nalgebra::{Matrix3, Matrix3xX, Rotation3, Unit, Vector3};
+use nalgebra::{DMatrix, Matrix3, Matrix3xX, Rotation3, Unit, Vector3};
+use sinew_beam::{LinearRow, ShapeRow};
 use sinew_model::{JointKind, Model};
 
 /// Column `c` of a 3 × n matrix (column-major storage, one bounds check).
@@ -95,7 +96,7 @@ impl FrameKin {
 
     /// Move this frame's point by the body-fixed offset `d` (world components),
     /// in place: `v += ω × d`, `ã += α̃ × d + ω × (ω × d)`.
-    fn shift_origin(&mut self, d: &Vector3<f64>) {
+    pub(crate) fn shift_origin(&mut self, d: &Vector3<f64>) {
         self.pos += d;
         for r in 0..self.vel_partial.ncols() {
             let c = col(&self.omega_partial, r).cross(d);
@@ -106,48 +107,193 @@ impl FrameKin {
     }
 }
 
-/// Deflection state of a flexible link at a station: `(w, w', ẇ, ẇ', shape row)`.
-pub(crate) struct Station {
-    pub w: f64,
-    pub slope: f64,
-    pub w_dot: f64,
-    pub slope_dot: f64,
-    /// (global coordinate index, N, N') for the nonzero shape functions.
-    pub terms: [(usize, f64, f64); 4],
-    /// Number of valid entries in `terms`.
-    pub len: usize,
+/// Constants of one station `x` on a flexible link, evaluated once per model
+/// (stations of joints, via points, collision shapes and Gauss points are fixed).
+#[derive(Debug, Clone)]
+pub struct StationConsts {
+    /// Flexible link index.
+    pub flex: usize,
+    /// Station along the axis [m].
+    pub x: f64,
+    /// Hermite shape row at `x` (both bending planes share it).
+    pub bend: ShapeRow,
+    /// Hat-function row at `x` (twist and stretch).
+    pub lin: LinearRow,
+    /// `G(x) = ∫₀ˣ N'N'ᵀ` if the link keeps the shortening of its bent axis.
+    pub gram: Option<DMatrix<f64>>,
 }
 
-impl Station {
-    /// The valid shape terms.
-    pub fn terms(&self) -> &[(usize, f64, f64)] {
-        &self.terms[..self.len]
+impl StationConsts {
+    /// Constants of station `x` (clamped to `[0, L]`) of flexible link `flex`.
+    pub fn new(model: &Model, flex: usize, x: f64) -> Self {
+        let link = &model.flexible[flex];
+        let x = x.clamp(0.0, link.beam.length());
+        StationConsts {
+            flex,
+            x,
+            bend: link.beam.shape(x),
+            lin: link.beam.linear_shape(x),
+            gram: link.geometric_stiffening.then(|| link.beam.slope_gram(x)),
+        }
     }
 }
 
-pub(crate) fn station(model: &Model, flex: usize, x: f64, q: &[f64], u: &[f64]) -> Station {
-    let link = &model.flexible[flex];
-    station_at(&link.beam.shape(x), link.coord_offset, q, u)
+/// The axis point of a section, in the carrier body's frame.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SectionPoint {
+    /// Position `(x + u_a − s) e_a + w e_b + v e_n` [m].
+    pub pos: Vector3<f64>,
+    /// Velocity relative to the body frame [m/s].
+    pub vel: Vector3<f64>,
+    /// Relative acceleration at `u̇ = 0`: `−(u_wᵀ G u_w + u_vᵀ G u_v) e_a` [m/s²].
+    pub acc: Vector3<f64>,
 }
 
-/// [`station`] from a precomputed shape row (the Gauss points' rows are constant).
-pub(crate) fn station_at(row: &sinew_beam::ShapeRow, coord_offset: usize, q: &[f64], u: &[f64]) -> Station {
-    let mut s = Station { w: 0.0, slope: 0.0, w_dot: 0.0, slope_dot: 0.0, terms: [(0, 0.0, 0.0); 4], len: 0 };
-    for e in row.entries() {
-        let g = coord_offset + e.dof;
-        s.w += e.n * q[g];
-        s.slope += e.dn * q[g];
-        s.w_dot += e.n * u[g];
-        s.slope_dot += e.dn * u[g];
-        s.terms[s.len] = (g, e.n, e.dn);
-        s.len += 1;
+/// `(q, u) ⇒` the axis point at a station: position, relative velocity and
+/// remainder acceleration (body-frame components), and in `parts` the partial
+/// velocity `∂ṗ/∂u_g` (body frame) of every flex coordinate `g` it depends
+/// on: `N_i e_b − (G q_w)_i e_a`, `N_i e_n − (G q_v)_i e_a`, `L_k e_a`.
+pub(crate) fn section_point(model: &Model, sc: &StationConsts, q: &[f64], u: &[f64], parts: &mut Vec<(usize, Vector3<f64>)>) -> SectionPoint {
+    let link = &model.flexible[sc.flex];
+    let (ea, eb, en) = (link.axis.into_inner(), link.bending.into_inner(), link.normal());
+    let o = link.coord_offset;
+    parts.clear();
+    let mut pos = sc.x * ea;
+    let mut vel = Vector3::zeros();
+    let mut acc = Vector3::zeros();
+    let nb = link.beam.n_dof();
+    for p in 0..link.bending_planes {
+        let dir = if p == 0 { eb } else { en };
+        let b = o + link.bending_offset(p);
+        let (mut w, mut wd) = (0.0, 0.0);
+        for e in sc.bend.entries() {
+            w += e.n * q[b + e.dof];
+            wd += e.n * u[b + e.dof];
+        }
+        pos += w * dir;
+        vel += wd * dir;
+        match &sc.gram {
+            None => {
+                for e in sc.bend.entries() {
+                    parts.push((b + e.dof, dir * e.n));
+                }
+            }
+            Some(g) => {
+                // Shortening s = ½ qᵀ G q, ṡ = (G q)·u, s̈|_{u̇=0} = uᵀ G u.
+                let (qs, us) = (&q[b..b + nb], &u[b..b + nb]);
+                let gs = g.as_slice();
+                let mut n_of = [0.0; 64];
+                let big = nb > 64;
+                let mut n_vec = if big { vec![0.0; nb] } else { Vec::new() };
+                for e in sc.bend.entries() {
+                    if big { n_vec[e.dof] = e.n } else { n_of[e.dof] = e.n }
+                }
+                let (mut s, mut sd, mut sdd) = (0.0, 0.0, 0.0);
+                for i in 0..nb {
+                    let col = &gs[i * nb..(i + 1) * nb];
+                    let (mut gq, mut gu) = (0.0, 0.0);
+                    for k in 0..nb {
+                        gq += col[k] * qs[k];
+                        gu += col[k] * us[k];
+                    }
+                    s += 0.5 * gq * qs[i];
+                    sd += gq * us[i];
+                    sdd += gu * us[i];
+                    let ni = if big { n_vec[i] } else { n_of[i] };
+                    if ni != 0.0 || gq != 0.0 {
+                        parts.push((b + i, dir * ni - ea * gq));
+                    }
+                }
+                pos -= s * ea;
+                vel -= sd * ea;
+                acc -= sdd * ea;
+            }
+        }
     }
-    s
+    if let Some(a) = link.axial_offset() {
+        for e in sc.lin.entries() {
+            let g = o + a + e.dof;
+            pos += e.n * q[g] * ea;
+            vel += e.n * u[g] * ea;
+            parts.push((g, ea * e.n));
+        }
+    }
+    SectionPoint { pos, vel, acc }
+}
+
+/// Move frame `a` (a copy of flexible link `sc.flex`'s carrier frame) to the
+/// section at station `sc`: origin on the deformed axis (deflection,
+/// shortening, stretch) and orientation rotated by the slopes and the twist,
+/// `R_s = Rot(e_n, w') Rot(−e_b, v') Rot(e_a, φ)`, each rotation about an axis
+/// fixed in the previous frame, so `ω += a_k θ̇_k` and `α̃ += ω × a_k θ̇_k` in
+/// turn (the chain rule of successive rotations; paper §2: the tip body
+/// "rotates by q1 + q3").
+pub(crate) fn apply_section(model: &Model, sc: &StationConsts, q: &[f64], u: &[f64], a: &mut FrameKin, parts: &mut Vec<(usize, Vector3<f64>)>) {
+    let link = &model.flexible[sc.flex];
+    let sp = section_point(model, sc, q, u, parts);
+    let r = a.rot;
+    let c = r * sp.pos;
+    let omega_p = a.omega;
+    a.shift_origin(&c);
+    for (g, v) in parts.iter() {
+        add_col(&mut a.vel_partial, *g, &(r * v));
+    }
+    let v_rel = r * sp.vel;
+    a.vel += v_rel;
+    a.acc_rem += 2.0 * omega_p.cross(&v_rel) + r * sp.acc;
+    let (ea, eb, en) = (link.axis.into_inner(), link.bending.into_inner(), link.normal());
+    let o = link.coord_offset;
+    let rotate = |a: &mut FrameKin, axis_local: Vector3<f64>, base: usize, entries: &mut dyn Iterator<Item = (usize, f64)>| {
+        let axis_n = a.rot * axis_local;
+        let (mut angle, mut rate) = (0.0, 0.0);
+        for (dof, dn) in entries {
+            let g = base + dof;
+            add_col(&mut a.omega_partial, g, &(axis_n * dn));
+            angle += dn * q[g];
+            rate += dn * u[g];
+        }
+        let w_rel = axis_n * rate;
+        a.alpha_rem += a.omega.cross(&w_rel);
+        a.omega += w_rel;
+        a.rot *= Rotation3::from_axis_angle(&Unit::new_unchecked(axis_local), angle).into_inner();
+    };
+    rotate(a, en, o + link.bending_offset(0), &mut sc.bend.entries().iter().map(|e| (e.dof, e.dn)));
+    if link.bending_planes == 2 {
+        rotate(a, -eb, o + link.bending_offset(1), &mut sc.bend.entries().iter().map(|e| (e.dof, e.dn)));
+    }
+    if let Some(t) = link.torsion_offset() {
+        rotate(a, ea, o + t, &mut sc.lin.entries().iter().map(|e| (e.dof, e.n)));
+    }
+}
+
+/// Model-derived constants of the kinematics: the station of every joint
+/// whose parent is a flexible link (`None` otherwise), by joint index.
+#[derive(Debug, Clone)]
+pub struct KinConsts {
+    /// Per joint: its attachment station on a flexible parent.
+    pub joint_stations: Vec<Option<StationConsts>>,
+}
+
+impl KinConsts {
+    /// Evaluate the attachment stations of `model`'s joints.
+    pub fn new(model: &Model) -> Self {
+        let joint_stations = model
+            .joints
+            .iter()
+            .map(|j| {
+                model.bodies[j.parent].flexible.map(|f| {
+                    let link = &model.flexible[f];
+                    StationConsts::new(model, f, j.origin.translation.vector.dot(&link.axis))
+                })
+            })
+            .collect();
+        KinConsts { joint_stations }
+    }
 }
 
 /// `(q, u) ⇒ frames`: pose, partial velocities and remainder accelerations of
 /// every body, in tree order (paper eq. 2.4 needs `∂ω/∂s`, `∂v/∂s`).
-pub fn fwd_kinematics(model: &Model, q: &[f64], u: &[f64], frames: &mut [FrameKin]) {
+pub fn fwd_kinematics(model: &Model, kc: &KinConsts, q: &[f64], u: &[f64], frames: &mut [FrameKin], parts: &mut Vec<(usize, Vector3<f64>)>) {
     for k in 0..model.bodies.len() {
         let Some(j) = model.bodies[k].parent_joint else {
             let f = &mut frames[k];
@@ -169,35 +315,16 @@ pub fn fwd_kinematics(model: &Model, q: &[f64], u: &[f64], frames: &mut [FrameKi
         a.copy_from(&done[joint.parent]);
         let t_off = joint.origin.translation.vector;
         let r_off = joint.origin.rotation.to_rotation_matrix().into_inner();
-        match model.bodies[joint.parent].flexible {
+        match &kc.joint_stations[j] {
             None => {
                 let d = a.rot * t_off;
                 a.shift_origin(&d);
                 a.rot *= r_off;
             }
-            Some(f) => {
-                let link = &model.flexible[f];
-                let (ea, eb) = (link.axis.into_inner(), link.bending.into_inner());
-                let en = ea.cross(&eb);
-                let xs = t_off.dot(&ea).clamp(0.0, link.beam.length());
-                let t_perp = t_off - xs * ea;
-                let st = station(model, f, xs, q, u);
-                // Point C on the deformed neutral axis.
-                let c = a.rot * (xs * ea + st.w * eb);
-                let eb_n = a.rot * eb;
-                let en_n = a.rot * en;
-                let omega_p = a.omega;
-                a.shift_origin(&c);
-                for &(g, nn, dn) in st.terms() {
-                    add_col(&mut a.vel_partial, g, &(eb_n * nn));
-                    add_col(&mut a.omega_partial, g, &(en_n * dn));
-                }
-                a.vel += eb_n * st.w_dot;
-                a.acc_rem += 2.0 * omega_p.cross(&(eb_n * st.w_dot));
-                a.omega += en_n * st.slope_dot;
-                a.alpha_rem += omega_p.cross(&(en_n * st.slope_dot));
-                let r_bend = Rotation3::from_axis_angle(&Unit::new_unchecked(en), st.slope).into_inner();
-                a.rot *= r_bend;
+            Some(sc) => {
+                let link = &model.flexible[sc.flex];
+                let t_perp = t_off - sc.x * link.axis.into_inner();
+                apply_section(model, sc, q, u, a, parts);
                 let d = a.rot * t_perp;
                 a.shift_origin(&d);
                 a.rot *= r_off;

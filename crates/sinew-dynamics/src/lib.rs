@@ -10,7 +10,8 @@
 //!
 //! 1. [`kinematics::fwd_kinematics`] `(q, u) ⇒ frames` — poses, partial velocities, remainder accelerations;
 //! 2. [`Dynamics::fwd_actuation`] `(q, u, muscle states, excitation) ⇒ joint torques, muscle state rates`;
-//! 3. contact — none in this model class yet (Rapier contact is issue 3);
+//! 3. contact — compliant stops at the joint limits (in stage 2) and, with an
+//!    environment, contact forces (see `fwd_contact`);
 //! 4. [`Dynamics::fwd_assemble`] `frames ⇒ (M, f)`: `M u̇ = f`, Kane's `F_r + F_r* = 0`;
 //! 5. [`Dynamics::fwd_acceleration`] `(M, f) ⇒ u̇` by Cholesky.
 //!
@@ -25,8 +26,10 @@ use nalgebra::{DMatrix, DVector, DVectorView, Matrix3xX, Vector3};
 use sinew_model::Model;
 use sinew_muscle::MuscleOutputs;
 
-pub use kinematics::FrameKin;
+pub use kinematics::{FrameKin, KinConsts, StationConsts};
 use kinematics::{col, set_col};
+use nalgebra::Matrix3;
+use sinew_model::BodyId;
 
 /// Errors of one evaluation of the equations of motion.
 #[derive(Debug, thiserror::Error)]
@@ -60,6 +63,24 @@ pub struct Inputs<'a> {
     /// Extra generalized forces on the joint coordinates [N m or N]
     /// (empty = none), e.g. the paper's loading torque `T(t)`.
     pub joint_torques: &'a [f64],
+    /// Joint coordinates driven by a prescribed motion (kinematic driving):
+    /// their `q`, `u` in the state are replaced by these and their
+    /// acceleration is imposed; the other speeds follow from Kane's equations
+    /// of the free speeds, `M_ff u̇_f = f_f − M_fd u̇_d`.
+    pub prescribed: &'a [Prescribed],
+}
+
+/// A joint coordinate's prescribed motion at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Prescribed {
+    /// Coordinate index in `q`.
+    pub coord: usize,
+    /// θ [rad or m].
+    pub q: f64,
+    /// θ̇.
+    pub u: f64,
+    /// θ̈.
+    pub udot: f64,
 }
 
 /// Scratch and the results of the last evaluation, grouped by stage.
@@ -78,6 +99,14 @@ pub struct Workspace {
     pub muscle_length: Vec<f64>,
     /// Muscle state rates `[ȧ, ẋ, ẍ]` per muscle.
     pub muscle_rates: Vec<[f64; 3]>,
+    /// Frames of the anchors that sit on flexible links (section frames);
+    /// anchors on rigid bodies use their body's frame.
+    pub anchor_frames: Vec<FrameKin>,
+    /// Generalized forces of geometric muscle paths and contacts, every speed [N or N m].
+    pub gen_force: DVector<f64>,
+    /// Generalized force the prescribed motion needs, per driven coordinate
+    /// (same order as `Inputs::prescribed`) [N m or N].
+    pub drive_force: Vec<f64>,
     // ---- computed by fwd_assemble
     /// Mass matrix `M(q)`.
     pub mass: DMatrix<f64>,
@@ -89,29 +118,79 @@ pub struct Workspace {
     vtmp: Matrix3xX<f64>,
     idx: Vec<usize>,
     factor: DMatrix<f64>,
+    parts: Vec<(usize, Vector3<f64>)>,
+    scratch: FrameKin,
+    ybuf: Vec<f64>,
 }
 
 /// Constants of one flexible link derived from the model once.
 #[derive(Debug, Clone)]
 struct BeamConsts {
-    /// `K = ∫ EI N'' N''ᵀ dx` (eq. 2.5).
+    /// Block-diagonal over the link's fields: `∫ EI N'' N''ᵀ` per bending
+    /// plane (eq. 2.5), `∫ GJ L' L'ᵀ` (twist), `∫ EA L' L'ᵀ` (stretch).
     stiffness: DMatrix<f64>,
-    /// `C = ∫ γ N Nᵀ dx` (distributed viscous damping).
+    /// `∫ γ N Nᵀ` per bending plane (distributed viscous damping), `β K` for twist and stretch.
     damping: DMatrix<f64>,
-    /// Gauss points `(x, weight)`.
-    quadrature: Vec<(f64, f64)>,
-    /// Shape-function rows at the Gauss points (constant: evaluated once).
-    quad_rows: Vec<sinew_beam::ShapeRow>,
+    /// Gauss points: station constants and weight [m].
+    points: Vec<(StationConsts, f64)>,
+}
+
+impl BeamConsts {
+    fn new(model: &Model, f: usize) -> Self {
+        let l = &model.flexible[f];
+        let nd = l.n_dof();
+        let nb = l.beam.n_dof();
+        let mut stiffness = DMatrix::zeros(nd, nd);
+        let mut damping = DMatrix::zeros(nd, nd);
+        let (k0, m0) = (l.beam.unit_stiffness_matrix(), l.beam.unit_mass_matrix());
+        for p in 0..l.bending_planes {
+            let o = l.bending_offset(p);
+            stiffness.view_mut((o, o), (nb, nb)).copy_from(&(&k0 * l.ei_plane(p)));
+            damping.view_mut((o, o), (nb, nb)).copy_from(&(&m0 * l.damping));
+        }
+        let kl = l.beam.linear_unit_stiffness();
+        let n = l.beam.n_linear_dof();
+        if let (Some(t), Some(o)) = (l.torsion, l.torsion_offset()) {
+            stiffness.view_mut((o, o), (n, n)).copy_from(&(&kl * t.gj));
+            damping.view_mut((o, o), (n, n)).copy_from(&(&kl * (t.gj * t.damping)));
+        }
+        if let (Some(a), Some(o)) = (l.axial, l.axial_offset()) {
+            stiffness.view_mut((o, o), (n, n)).copy_from(&(&kl * a.ea));
+            damping.view_mut((o, o), (n, n)).copy_from(&(&kl * (a.ea * a.damping)));
+        }
+        let points = l.beam.quadrature().into_iter().map(|(x, w)| (StationConsts::new(model, f, x), w)).collect();
+        BeamConsts { stiffness, damping, points }
+    }
+}
+
+/// A point or frame fixed in a body: on a flexible link, in the section at
+/// its station (it moves with the bent, twisted bone there).
+#[derive(Debug, Clone)]
+pub struct Anchor {
+    /// Body.
+    pub body: BodyId,
+    /// The section, if the body is a flexible link.
+    pub station: Option<StationConsts>,
+    /// Offset from the anchor frame's origin (section or body frame), in that frame [m].
+    pub offset: Vector3<f64>,
 }
 
 /// The equations of motion of one model.
 #[derive(Debug, Clone)]
 pub struct Dynamics<'m> {
     model: &'m Model,
+    /// Joint attachment stations.
+    kc: KinConsts,
     /// Per flexible link: model-derived constants.
     beams: Vec<BeamConsts>,
     /// Per body: the coordinates its motion depends on.
     deps: Vec<Vec<usize>>,
+    /// Anchors (muscle path points first, then others added by later stages).
+    anchors: Vec<Anchor>,
+    /// Per anchor: the coordinates its frame depends on.
+    anchor_deps: Vec<Vec<usize>>,
+    /// Per muscle: the anchors of its path points (empty for polynomial paths).
+    muscle_anchors: Vec<Vec<usize>>,
     /// Scratch and last results.
     pub ws: Workspace,
 }
@@ -131,6 +210,8 @@ pub struct Energy {
     pub tendon: f64,
     /// Passive fiber elastic energy.
     pub fiber: f64,
+    /// Elastic energy stored in the joint-limit stops.
+    pub joint_limits: f64,
     /// Kinetic energy of the muscle masses, `½ M_m ẋ²`.
     pub muscle_kinetic: f64,
 }
@@ -144,6 +225,7 @@ impl Energy {
             + self.passive_joint
             + self.tendon
             + self.fiber
+            + self.joint_limits
             + self.muscle_kinetic
     }
 }
@@ -152,16 +234,22 @@ impl<'m> Dynamics<'m> {
     /// Prepare the equations of `model`.
     pub fn new(model: &'m Model) -> Self {
         let n = model.n_coords;
-        let beams = model
-            .flexible
-            .iter()
-            .map(|l| BeamConsts {
-                stiffness: l.beam.unit_stiffness_matrix() * l.ei(),
-                damping: l.beam.unit_mass_matrix() * l.damping,
-                quadrature: l.beam.quadrature(),
-                quad_rows: l.beam.quadrature().iter().map(|&(x, _)| l.beam.shape(x)).collect(),
-            })
-            .collect();
+        let beams = (0..model.flexible.len()).map(|f| BeamConsts::new(model, f)).collect();
+        let deps = dependencies(model);
+        let mut anchors = Vec::new();
+        let mut muscle_anchors = Vec::with_capacity(model.muscles.len());
+        for mu in &model.muscles {
+            let ids = mu
+                .path_points
+                .iter()
+                .map(|p| {
+                    anchors.push(anchor_of(model, p.body, &p.position));
+                    anchors.len() - 1
+                })
+                .collect();
+            muscle_anchors.push(ids);
+        }
+        let anchor_deps = anchors.iter().map(|a| anchor_dependencies(model, &deps, a)).collect();
         let nm = model.muscles.len();
         let ws = Workspace {
             frames: vec![FrameKin::world(n); model.bodies.len()],
@@ -169,14 +257,20 @@ impl<'m> Dynamics<'m> {
             muscles: vec![MuscleOutputs::default(); nm],
             muscle_length: vec![0.0; nm],
             muscle_rates: vec![[0.0; 3]; nm],
+            anchor_frames: vec![FrameKin::world(n); anchors.len()],
+            gen_force: DVector::zeros(n),
+            drive_force: Vec::new(),
             mass: DMatrix::zeros(n, n),
             forcing: DVector::zeros(n),
             udot: DVector::zeros(n),
             vtmp: Matrix3xX::zeros(n),
             idx: Vec::with_capacity(n),
             factor: DMatrix::zeros(n, n),
+            parts: Vec::with_capacity(n),
+            scratch: FrameKin::world(n),
+            ybuf: vec![0.0; model.n_states()],
         };
-        Dynamics { model, beams, deps: dependencies(model), ws }
+        Dynamics { model, kc: KinConsts::new(model), beams, deps, anchors, anchor_deps, muscle_anchors, ws }
     }
 
     /// The model.
@@ -197,48 +291,124 @@ impl<'m> Dynamics<'m> {
             return Err(DynamicsError::StateLength { expected: m.n_states(), found: y.len().min(dydt.len()) });
         }
         let n = m.n_coords;
-        let (q, u, ms) = self.split(y);
-        kinematics::fwd_kinematics(m, q, u, &mut self.ws.frames);
-        self.fwd_actuation(q, u, ms, inputs)?;
-        self.fwd_assemble(q, u);
-        self.fwd_acceleration()?;
-        dydt[..n].copy_from_slice(u);
-        dydt[n..2 * n].copy_from_slice(self.ws.udot.as_slice());
-        for (i, r) in self.ws.muscle_rates.iter().enumerate() {
-            dydt[2 * n + 3 * i..2 * n + 3 * i + 3].copy_from_slice(r);
+        let mut ybuf = std::mem::take(&mut self.ws.ybuf);
+        let y = if inputs.prescribed.is_empty() {
+            y
+        } else {
+            ybuf.clear();
+            ybuf.extend_from_slice(y);
+            for p in inputs.prescribed {
+                ybuf[p.coord] = p.q;
+                ybuf[n + p.coord] = p.u;
+            }
+            &ybuf[..]
+        };
+        let result = self.evaluate(y, inputs);
+        if result.is_ok() {
+            let (_, u, _) = self.split(y);
+            dydt[..n].copy_from_slice(u);
+            dydt[n..2 * n].copy_from_slice(self.ws.udot.as_slice());
+            for (i, r) in self.ws.muscle_rates.iter().enumerate() {
+                dydt[2 * n + 3 * i..2 * n + 3 * i + 3].copy_from_slice(r);
+            }
         }
-        Ok(())
+        self.ws.ybuf = ybuf;
+        result
     }
 
-    /// Stage 2, `(q, u, muscle states, excitation) ⇒ (joint_torque, muscle outputs, muscle rates)`.
+    fn evaluate(&mut self, y: &[f64], inputs: Inputs<'_>) -> Result<(), DynamicsError> {
+        let (q, u, ms) = self.split(y);
+        self.fwd_kinematics(q, u);
+        self.fwd_actuation(q, u, ms, inputs)?;
+        self.fwd_assemble(q, u);
+        self.fwd_acceleration(inputs.prescribed)
+    }
+
+    /// Stage 1, `(q, u) ⇒ frames`: every body frame, then every anchor's
+    /// section frame on a flexible link ([`kinematics::fwd_kinematics`]).
+    pub fn fwd_kinematics(&mut self, q: &[f64], u: &[f64]) {
+        let m = self.model;
+        let ws = &mut self.ws;
+        kinematics::fwd_kinematics(m, &self.kc, q, u, &mut ws.frames, &mut ws.parts);
+        for (a, fr) in self.anchors.iter().zip(ws.anchor_frames.iter_mut()) {
+            if let Some(sc) = &a.station {
+                fr.copy_from(&ws.frames[a.body]);
+                kinematics::apply_section(m, sc, q, u, fr, &mut ws.parts);
+            }
+        }
+    }
+
+    /// The frame anchor `i` is fixed in (after stage 1).
+    fn anchor_frame(&self, i: usize) -> &FrameKin {
+        let a = &self.anchors[i];
+        if a.station.is_some() { &self.ws.anchor_frames[i] } else { &self.ws.frames[a.body] }
+    }
+
+    /// World position of anchor `i` (after stage 1) [m].
+    pub fn anchor_position(&self, i: usize) -> Vector3<f64> {
+        let f = self.anchor_frame(i);
+        f.pos + f.rot * self.anchors[i].offset
+    }
+
+    /// Stage 2, `(q, u, muscle states, excitation) ⇒ (joint_torque, gen_force, muscle outputs, muscle rates)`.
     ///
     /// Musculotendon length from the moment-arm polynomials,
-    /// `l_mt = l_mt(0) − Σ_j ∫_0^{q_j} r_j` (Pigeon et al. 1996 form), Hill
-    /// dynamics eqs. 1.1–1.3, joint torque `T = Σ_i r_i F_t,i + M_p(θ, θ̇)`
-    /// (eq. 2.14) plus any input torques.
+    /// `l_mt = l_mt(0) − Σ_j ∫_0^{q_j} r_j` (Pigeon et al. 1996 form), with
+    /// joint torque `Σ_i r_i F_t,i`; or from a geometric path,
+    /// `l_mt = Σ_k |p_{k+1} − p_k|`, whose tension acts on every speed as
+    /// `Q_r = −F_t ∂l_mt/∂q_r = Σ_k V_{k,r} · F_t (ê_k − ê_{k−1})` (each via
+    /// point pulled toward its neighbours). Hill dynamics eqs. 1.1–1.3, the
+    /// passive moments `M_p(θ, θ̇)` (eq. 2.14), the joint-limit stops and any
+    /// input torques.
     pub fn fwd_actuation(&mut self, q: &[f64], u: &[f64], ms: &[f64], inputs: Inputs<'_>) -> Result<(), DynamicsError> {
         let m = self.model;
-        let tau = &mut self.ws.joint_torque;
+        let mut tau = std::mem::take(&mut self.ws.joint_torque);
+        let mut gf = std::mem::replace(&mut self.ws.gen_force, DVector::zeros(0));
         tau.iter_mut().for_each(|t| *t = 0.0);
+        gf.fill(0.0);
         for (t, x) in tau.iter_mut().zip(inputs.joint_torques) {
             *t += x;
         }
+        let mut result = Ok(());
         for (i, mu) in m.muscles.iter().enumerate() {
-            let mut l_mt = mu.length_at_zero;
-            for (j, arm) in &mu.moment_arms {
-                if let Some(c) = m.joints[*j].coord {
-                    l_mt -= arm.integral(q[c]);
+            let ids = &self.muscle_anchors[i];
+            let l_mt = if ids.is_empty() {
+                let mut l = mu.length_at_zero;
+                for (j, arm) in &mu.moment_arms {
+                    if let Some(c) = m.joints[*j].coord {
+                        l -= arm.integral(q[c]);
+                    }
                 }
-            }
+                l
+            } else {
+                ids.windows(2).map(|w| (self.anchor_position(w[1]) - self.anchor_position(w[0])).norm()).sum()
+            };
             let exc = inputs.excitations.get(i).copied().unwrap_or(0.0);
             let state = [ms[3 * i], ms[3 * i + 1], ms[3 * i + 2]];
-            let (rates, out) = mu
-                .mtu
-                .derivatives(exc, state, l_mt)
-                .map_err(|source| DynamicsError::Muscle { name: mu.name.clone(), source })?;
-            for (j, arm) in &mu.moment_arms {
-                if let Some(c) = m.joints[*j].coord {
-                    tau[c] += arm.moment_arm(q[c]) * out.tendon_force;
+            let (rates, out) = match mu.mtu.derivatives(exc, state, l_mt) {
+                Ok(v) => v,
+                Err(source) => {
+                    result = Err(DynamicsError::Muscle { name: mu.name.clone(), source });
+                    break;
+                }
+            };
+            let ft = out.tendon_force;
+            if ids.is_empty() {
+                for (j, arm) in &mu.moment_arms {
+                    if let Some(c) = m.joints[*j].coord {
+                        tau[c] += arm.moment_arm(q[c]) * ft;
+                    }
+                }
+            } else if ft != 0.0 {
+                let mut prev = Vector3::zeros();
+                for (k, &a) in ids.iter().enumerate() {
+                    let next = match ids.get(k + 1) {
+                        Some(&b) => (self.anchor_position(b) - self.anchor_position(a)).try_normalize(0.0).unwrap_or_else(Vector3::zeros),
+                        None => Vector3::zeros(),
+                    };
+                    let f = ft * (next - prev);
+                    apply_point_force(self.anchor_frame(a), &self.anchor_deps[a], &self.anchor_position(a), &f, gf.as_mut_slice());
+                    prev = next;
                 }
             }
             self.ws.muscle_length[i] = l_mt;
@@ -250,14 +420,25 @@ impl<'m> Dynamics<'m> {
                 tau[c] += p.law.moment(q[c], u[c]);
             }
         }
-        Ok(())
+        if let Some(law) = &m.joint_limits {
+            for j in &m.joints {
+                if let (Some(c), Some((lo, hi))) = (j.coord, j.limits) {
+                    tau[c] += limit_force(law, q[c], u[c], lo, hi);
+                }
+            }
+        }
+        self.ws.joint_torque = tau;
+        self.ws.gen_force = gf;
+        result
     }
 
     /// Stage 4, `frames ⇒ (M, f)`: Kane's equations `F_r + F_r* = 0` for every
     /// generalized speed, summed over the rigid bodies (mass, inertia) and over
-    /// the Gauss points of each beam (exact for the Hermite mass terms), plus
-    /// the beam's elastic and damping generalized forces `−K q_f − C u_f`
-    /// (weak form of eqs. 2.6–2.9) and the joint torques of stage 2.
+    /// the Gauss points of each beam (exact for the Hermite mass terms; each
+    /// point a particle on the deformed axis, plus its section's inertia
+    /// `i_p w` about the axis when given), plus the beam's elastic and damping
+    /// generalized forces `−K q_f − C u_f` (weak form of eqs. 2.6–2.9), the
+    /// joint torques of stage 2 and the path and contact forces.
     pub fn fwd_assemble(&mut self, q: &[f64], u: &[f64]) {
         let m = self.model;
         let ws = &mut self.ws;
@@ -267,10 +448,10 @@ impl<'m> Dynamics<'m> {
         for (k, body) in m.bodies.iter().enumerate() {
             let fr = &ws.frames[k];
             let deps = &self.deps[k];
-            if deps.is_empty() {
+            if deps.is_empty() && body.flexible.is_none() {
                 continue; // fixed to the world: no partial velocities
             }
-            if body.mass > 0.0 {
+            if body.mass > 0.0 && !deps.is_empty() {
                 // Centre of mass: V_c = V + Ω × ρ, ã_c = ã + α̃ × ρ + ω × (ω × ρ).
                 let rho = fr.rot * body.com;
                 for &c in deps {
@@ -280,51 +461,47 @@ impl<'m> Dynamics<'m> {
                 let acc = fr.point_remainder(&rho, &Vector3::zeros());
                 let force = body.mass * (g - acc);
                 accumulate(&mut ws.mass, &mut ws.forcing, &ws.vtmp, deps, body.mass, &force);
-                // Rotation: Ωᵀ I Ω and −Ωᵀ (I α̃ + ω × I ω).
                 let inertia = fr.rot * body.inertia * fr.rot.transpose();
-                let torque = -(inertia * fr.alpha_rem + fr.omega.cross(&(inertia * fr.omega)));
-                for &c in deps {
-                    let v = inertia * col(&fr.omega_partial, c);
-                    set_col(&mut ws.vtmp, c, &v);
-                }
-                for (a, &r) in deps.iter().enumerate() {
-                    let wr = col(&fr.omega_partial, r);
-                    ws.forcing[r] += wr.dot(&torque);
-                    let n = ws.mass.nrows();
-                    let ms = ws.mass.as_mut_slice();
-                    for &c in &deps[a..] {
-                        ms[r + c * n] += wr.dot(&col(&ws.vtmp, c));
-                    }
-                }
+                accumulate_rotation(&mut ws.mass, &mut ws.forcing, &mut ws.vtmp, fr, deps, &inertia);
             }
             if let Some(f) = body.flexible {
                 let link = &m.flexible[f];
-                let (ea, eb) = (link.axis.into_inner(), link.bending.into_inner());
-                let eb_n = fr.rot * eb;
                 let bc = &self.beams[f];
-                for (&(x, wq), row) in bc.quadrature.iter().zip(&bc.quad_rows) {
-                    let st = kinematics::station_at(row, link.coord_offset, q, u);
+                let o = link.coord_offset;
+                let nf = link.n_dof();
+                for (sc, wq) in &bc.points {
+                    let sp = kinematics::section_point(m, sc, q, u, &mut ws.parts);
                     let mass = link.mass_per_length * wq;
-                    // Beam particle at x: r = R (x e_a + w e_b), V_i = V + Ω × r + R e_b N_i.
-                    let r = fr.rot * (x * ea + st.w * eb);
+                    // Beam particle: r = R p, V_i = V + Ω × r + R ∂ṗ/∂u_i.
+                    let r = fr.rot * sp.pos;
                     ws.idx.clear();
                     ws.idx.extend_from_slice(deps);
                     for &c in deps {
                         let v = col(&fr.vel_partial, c) + col(&fr.omega_partial, c).cross(&r);
                         set_col(&mut ws.vtmp, c, &v);
                     }
-                    for &(gi, nn, _) in st.terms() {
-                        set_col(&mut ws.vtmp, gi, &(eb_n * nn));
-                        ws.idx.push(gi);
+                    for (gi, v) in &ws.parts {
+                        set_col(&mut ws.vtmp, *gi, &(fr.rot * v));
+                        ws.idx.push(*gi);
                     }
                     ws.idx.sort_unstable();
-                    let acc = fr.point_remainder(&r, &(eb_n * st.w_dot));
+                    let acc = fr.point_remainder(&r, &(fr.rot * sp.vel)) + fr.rot * sp.acc;
                     let force: Vector3<f64> = mass * (g - acc);
                     accumulate(&mut ws.mass, &mut ws.forcing, &ws.vtmp, &ws.idx, mass, &force);
+                    if link.rotary_inertia_per_length > 0.0 {
+                        // The section as a thin rigid slice with inertia i_p w about its axis.
+                        ws.scratch.copy_from(fr);
+                        kinematics::apply_section(m, sc, q, u, &mut ws.scratch, &mut ws.parts);
+                        let e = ws.scratch.rot * link.axis.into_inner();
+                        let inertia = link.rotary_inertia_per_length * wq * e * e.transpose();
+                        ws.idx.clear();
+                        ws.idx.extend_from_slice(deps);
+                        ws.idx.extend(o..o + nf);
+                        ws.idx.sort_unstable();
+                        accumulate_rotation(&mut ws.mass, &mut ws.forcing, &mut ws.vtmp, &ws.scratch, &ws.idx, &inertia);
+                    }
                 }
-                let (kmat, cmat) = (&self.beams[f].stiffness, &self.beams[f].damping);
-                let o = link.coord_offset;
-                let nf = link.beam.n_dof();
+                let (kmat, cmat) = (&bc.stiffness, &bc.damping);
                 let qf = DVectorView::from_slice(&q[o..o + nf], nf);
                 let uf = DVectorView::from_slice(&u[o..o + nf], nf);
                 let mut rows = ws.forcing.rows_mut(o, nf);
@@ -342,10 +519,42 @@ impl<'m> Dynamics<'m> {
         for (c, t) in ws.joint_torque.iter().enumerate() {
             ws.forcing[c] += t;
         }
+        ws.forcing += &ws.gen_force;
     }
 
-    /// Stage 5, `(M, f) ⇒ u̇ = M⁻¹ f` (Cholesky; `M` is symmetric positive definite).
-    pub fn fwd_acceleration(&mut self) -> Result<(), DynamicsError> {
+    /// Stage 5, `(M, f) ⇒ u̇ = M⁻¹ f` (Cholesky; `M` is symmetric positive
+    /// definite). With prescribed coordinates `d`, the free speeds solve
+    /// `M_ff u̇_f = f_f − M_fd u̇_d` and the generalized force the drive must
+    /// supply is `M_d· u̇ − f_d` (stored in `drive_force`).
+    pub fn fwd_acceleration(&mut self, prescribed: &[Prescribed]) -> Result<(), DynamicsError> {
+        let n = self.model.n_coords;
+        if !prescribed.is_empty() {
+            let driven = |c: usize| prescribed.iter().any(|p| p.coord == c);
+            let free: Vec<usize> = (0..n).filter(|&c| !driven(c)).collect();
+            let mut ud = DVector::zeros(n);
+            for p in prescribed {
+                ud[p.coord] = p.udot;
+            }
+            let mut rhs = &self.ws.forcing - &self.ws.mass * &ud;
+            let nf = free.len();
+            let mut mff = DMatrix::zeros(nf, nf);
+            let mut bf = DVector::zeros(nf);
+            for (a, &r) in free.iter().enumerate() {
+                bf[a] = rhs[r];
+                for (b, &c) in free.iter().enumerate() {
+                    mff[(a, b)] = self.ws.mass[(r, c)];
+                }
+            }
+            let chol = mff.cholesky().ok_or(DynamicsError::SingularMassMatrix)?;
+            chol.solve_mut(&mut bf);
+            for (a, &r) in free.iter().enumerate() {
+                ud[r] = bf[a];
+            }
+            rhs = &self.ws.mass * &ud - &self.ws.forcing;
+            self.ws.drive_force = prescribed.iter().map(|p| rhs[p.coord]).collect();
+            self.ws.udot.copy_from(&ud);
+            return Ok(());
+        }
         // Factor a copy held in the workspace (reused, so no allocation per evaluation).
         let mut buf = std::mem::replace(&mut self.ws.factor, DMatrix::zeros(0, 0));
         buf.copy_from(&self.ws.mass);
@@ -353,7 +562,7 @@ impl<'m> Dynamics<'m> {
         let chol = match chol {
             Ok(c) => c,
             Err(e) => {
-                self.ws.factor = DMatrix::zeros(self.model.n_coords, self.model.n_coords);
+                self.ws.factor = DMatrix::zeros(n, n);
                 return Err(e);
             }
         };
@@ -371,7 +580,7 @@ impl<'m> Dynamics<'m> {
             return Err(DynamicsError::StateLength { expected: m.n_states(), found: y.len() });
         }
         let (q, u, ms) = self.split(y);
-        kinematics::fwd_kinematics(m, q, u, &mut self.ws.frames);
+        self.fwd_kinematics(q, u);
         self.fwd_actuation(q, u, ms, inputs)?;
         self.fwd_assemble(q, u);
         Ok((self.ws.mass.clone(), self.ws.forcing.clone()))
@@ -379,7 +588,7 @@ impl<'m> Dynamics<'m> {
 
     /// Mechanical energy breakdown at `y` (runs the kinematics, actuation and assembly first).
     pub fn energy(&mut self, y: &[f64]) -> Result<Energy, DynamicsError> {
-        self.mass_and_forcing(y, Inputs { excitations: &[], joint_torques: &[] })?;
+        self.mass_and_forcing(y, Inputs::default())?;
         self.energy_after_evaluation(y)
     }
 
@@ -389,15 +598,18 @@ impl<'m> Dynamics<'m> {
     /// by d'Alembert over the subtree: `F = Σ m (a − g)`,
     /// `M = Σ (r − p_j) × m (a − g) + Σ (I α + ω × I ω)` over every mass
     /// element (rigid bodies and beam Gauss points) below the joint, with
-    /// `a = V u̇ + ã`, `α = Ω u̇ + α̃`. The moment includes the actuation about
-    /// the joint axis (muscles and passive moments act as joint torques here);
-    /// the constraint moment proper is `M − τ_j a_j`.
+    /// `a = V u̇ + ã`, `α = Ω u̇ + α̃`, minus the path and contact forces
+    /// acting on the subtree. The moment includes the actuation about
+    /// the joint axis (polynomial-path muscles and passive moments act as
+    /// joint torques here); the constraint moment proper is `M − τ_j a_j`.
     pub fn joint_reactions(&self, y: &[f64]) -> Vec<(Vector3<f64>, Vector3<f64>)> {
         let m = self.model;
         let (q, u, _) = self.split(y);
         let udot = &self.ws.udot;
         let g = m.gravity;
         let mut out = vec![(Vector3::zeros(), Vector3::zeros()); m.joints.len()];
+        let mut parts = Vec::new();
+        let mut scratch = self.ws.frames[0].clone();
         // Ancestor joints of every body (each mass element loads all of them).
         let ancestors = |mut b: usize| {
             let mut v = Vec::new();
@@ -407,18 +619,21 @@ impl<'m> Dynamics<'m> {
             }
             v
         };
-        let times = |mat: &Matrix3xX<f64>, deps: &[usize]| -> Vector3<f64> {
-            deps.iter().fold(Vector3::zeros(), |acc, &c| acc + col(mat, c) * udot[c])
+        let times = |mat: &Matrix3xX<f64>| -> Vector3<f64> { (0..mat.ncols()).fold(Vector3::zeros(), |acc, c| acc + col(mat, c) * udot[c]) };
+        let load = |out: &mut Vec<(Vector3<f64>, Vector3<f64>)>, joints: &[usize], r: Vector3<f64>, f: Vector3<f64>, spin: Vector3<f64>| {
+            for &j in joints {
+                let p = self.ws.frames[m.joints[j].child].pos;
+                out[j].0 += f;
+                out[j].1 += (r - p).cross(&f) + spin;
+            }
         };
         for (k, body) in m.bodies.iter().enumerate() {
             let fr = &self.ws.frames[k];
-            let deps = &self.deps[k];
-            if deps.is_empty() {
+            let joints = ancestors(k);
+            if joints.is_empty() {
                 continue;
             }
-            let joints = ancestors(k);
-            // a = V u̇ + (Ω u̇) × r + ã_point (+ relative acceleration for beam points).
-            let (v_udot, w_udot) = (times(&fr.vel_partial, deps), times(&fr.omega_partial, deps));
+            let (v_udot, w_udot) = (times(&fr.vel_partial), times(&fr.omega_partial));
             let alpha = w_udot + fr.alpha_rem;
             if body.mass > 0.0 {
                 let rho = fr.rot * body.com;
@@ -426,31 +641,46 @@ impl<'m> Dynamics<'m> {
                 let f = body.mass * (acc - g);
                 let inertia = fr.rot * body.inertia * fr.rot.transpose();
                 let spin = inertia * alpha + fr.omega.cross(&(inertia * fr.omega));
-                let r = fr.pos + rho;
-                for &j in &joints {
-                    let p = self.ws.frames[m.joints[j].child].pos;
-                    out[j].0 += f;
-                    out[j].1 += (r - p).cross(&f) + spin;
-                }
+                load(&mut out, &joints, fr.pos + rho, f, spin);
             }
             if let Some(fl) = body.flexible {
                 let link = &m.flexible[fl];
-                let (ea, eb) = (link.axis.into_inner(), link.bending.into_inner());
-                let eb_n = fr.rot * eb;
-                let bc = &self.beams[fl];
-                for (&(x, wq), row) in bc.quadrature.iter().zip(&bc.quad_rows) {
-                    let st = kinematics::station_at(row, link.coord_offset, q, u);
-                    let rr = fr.rot * (x * ea + st.w * eb);
-                    let w_ddot: f64 = st.terms().iter().map(|&(gi, nn, _)| nn * udot[gi]).sum();
-                    let acc = v_udot + w_udot.cross(&rr) + fr.point_remainder(&rr, &(eb_n * st.w_dot)) + eb_n * w_ddot;
+                for (sc, wq) in &self.beams[fl].points {
+                    let sp = kinematics::section_point(m, sc, q, u, &mut parts);
+                    let rr = fr.rot * sp.pos;
+                    let rel: Vector3<f64> = parts.iter().fold(Vector3::zeros(), |acc, (gi, v)| acc + fr.rot * v * udot[*gi]);
+                    let acc = v_udot + w_udot.cross(&rr) + fr.point_remainder(&rr, &(fr.rot * sp.vel)) + fr.rot * sp.acc + rel;
                     let f = link.mass_per_length * wq * (acc - g);
-                    let r = fr.pos + rr;
-                    for &j in &joints {
-                        let p = self.ws.frames[m.joints[j].child].pos;
-                        out[j].0 += f;
-                        out[j].1 += (r - p).cross(&f);
+                    let mut spin = Vector3::zeros();
+                    if link.rotary_inertia_per_length > 0.0 {
+                        scratch.copy_from(fr);
+                        kinematics::apply_section(m, sc, q, u, &mut scratch, &mut parts);
+                        let e = scratch.rot * link.axis.into_inner();
+                        let inertia = link.rotary_inertia_per_length * wq * e * e.transpose();
+                        let alpha_s = times(&scratch.omega_partial) + scratch.alpha_rem;
+                        spin = inertia * alpha_s + scratch.omega.cross(&(inertia * scratch.omega));
                     }
+                    load(&mut out, &joints, fr.pos + rr, f, spin);
                 }
+            }
+        }
+        // External point loads (muscle paths) on anchors: subtract, they are not the parent's.
+        for (i, mu) in m.muscles.iter().enumerate() {
+            let ids = &self.muscle_anchors[i];
+            if ids.is_empty() {
+                continue;
+            }
+            let ft = self.ws.muscles[i].tendon_force;
+            let mut prev = Vector3::zeros();
+            for (k, &a) in ids.iter().enumerate() {
+                let next = match ids.get(k + 1) {
+                    Some(&b) => (self.anchor_position(b) - self.anchor_position(a)).try_normalize(0.0).unwrap_or_else(Vector3::zeros),
+                    None => Vector3::zeros(),
+                };
+                let f = ft * (next - prev);
+                let _ = mu;
+                load(&mut out, &ancestors(self.anchors[a].body), self.anchor_position(a), -f, Vector3::zeros());
+                prev = next;
             }
         }
         out
@@ -459,7 +689,8 @@ impl<'m> Dynamics<'m> {
     /// Mechanical energy breakdown at `y`, reusing the workspace of the last
     /// evaluation at this same `y` ([`Dynamics::derivatives`] or
     /// [`Dynamics::mass_and_forcing`]): `½ uᵀ M u`, `−Σ m g·r`, `½ q_fᵀ K q_f`,
-    /// the passive-moment potential and the muscles' elastic and kinetic energies.
+    /// the passive-moment and joint-stop potentials and the muscles' elastic
+    /// and kinetic energies.
     pub fn energy_after_evaluation(&self, y: &[f64]) -> Result<Energy, DynamicsError> {
         let m = self.model;
         if y.len() != m.n_states() {
@@ -469,6 +700,7 @@ impl<'m> Dynamics<'m> {
         let ud = DVectorView::from_slice(u, u.len());
         let mut e = Energy { kinetic: 0.5 * ud.dot(&(&self.ws.mass * ud)), ..Energy::default() };
         let g = m.gravity;
+        let mut parts = Vec::new();
         for (k, body) in m.bodies.iter().enumerate() {
             let fr = &self.ws.frames[k];
             if body.mass > 0.0 {
@@ -476,22 +708,28 @@ impl<'m> Dynamics<'m> {
             }
             if let Some(f) = body.flexible {
                 let link = &m.flexible[f];
-                let (ea, eb) = (link.axis.into_inner(), link.bending.into_inner());
-                let o = link.coord_offset;
-                let nf = link.beam.n_dof();
-                let qf = &q[o..o + nf];
-                for &(x, wq) in &self.beams[f].quadrature {
-                    let w = link.beam.deflection(qf, x);
-                    let r = fr.pos + fr.rot * (x * ea + w * eb);
+                for (sc, wq) in &self.beams[f].points {
+                    let sp = kinematics::section_point(m, sc, q, u, &mut parts);
+                    let r = fr.pos + fr.rot * sp.pos;
                     e.gravity -= link.mass_per_length * wq * g.dot(&r);
                 }
-                let qv = DVectorView::from_slice(qf, nf);
+                let o = link.coord_offset;
+                let nf = link.n_dof();
+                let qv = DVectorView::from_slice(&q[o..o + nf], nf);
                 e.bone_strain += 0.5 * qv.dot(&(&self.beams[f].stiffness * qv));
             }
         }
         for p in &m.passive_moments {
             if let Some(c) = m.joints[p.joint].coord {
                 e.passive_joint += p.law.potential(q[c]);
+            }
+        }
+        if let Some(law) = &m.joint_limits {
+            for j in &m.joints {
+                if let (Some(c), Some((lo, hi))) = (j.coord, j.limits) {
+                    let d = (lo - q[c]).max(q[c] - hi).max(0.0);
+                    e.joint_limits += law.stiffness * d.powf(law.exponent + 1.0) / (law.exponent + 1.0);
+                }
             }
         }
         for (i, mu) in m.muscles.iter().enumerate() {
@@ -506,6 +744,75 @@ impl<'m> Dynamics<'m> {
         }
         Ok(e)
     }
+}
+
+/// Compliant joint stop (Hunt & Crossley 1975 form on the coordinate):
+/// `Q = −k δⁿ (1 + 3/2 c δ̇)` past the upper limit, `+k δⁿ (1 + 3/2 c δ̇)` below
+/// the lower one, `δ ≥ 0` the penetration, never pulling toward the stop.
+pub fn limit_force(law: &sinew_model::LimitLaw, q: f64, qd: f64, lower: f64, upper: f64) -> f64 {
+    let hc = |d: f64, dd: f64| (law.stiffness * d.powf(law.exponent) * (1.0 + 1.5 * law.dissipation * dd)).max(0.0);
+    if q > upper {
+        -hc(q - upper, qd)
+    } else if q < lower {
+        hc(lower - q, -qd)
+    } else {
+        0.0
+    }
+}
+
+/// Rigid-body rotational share of Kane's equations for inertia `inertia`
+/// (world frame) on frame `fr`: `M[r][c] += Ω_rᵀ I Ω_c`,
+/// `f[r] −= Ω_rᵀ (I α̃ + ω × I ω)`, over the columns `idx` (ascending).
+fn accumulate_rotation(mass: &mut DMatrix<f64>, forcing: &mut DVector<f64>, vtmp: &mut Matrix3xX<f64>, fr: &FrameKin, idx: &[usize], inertia: &Matrix3<f64>) {
+    let torque = -(inertia * fr.alpha_rem + fr.omega.cross(&(inertia * fr.omega)));
+    for &c in idx {
+        let v = inertia * col(&fr.omega_partial, c);
+        set_col(vtmp, c, &v);
+    }
+    let n = mass.nrows();
+    for (a, &r) in idx.iter().enumerate() {
+        let wr = col(&fr.omega_partial, r);
+        forcing[r] += wr.dot(&torque);
+        let ms = mass.as_mut_slice();
+        for &c in &idx[a..] {
+            ms[r + c * n] += wr.dot(&col(vtmp, c));
+        }
+    }
+}
+
+/// A force `force` (world) at world point `p` of frame `fr`: its generalized
+/// force on every speed `r` in `deps` is `V_p,r · F = V_r · F + Ω_r · ((p − o) × F)`.
+pub(crate) fn apply_point_force(fr: &FrameKin, deps: &[usize], p: &Vector3<f64>, force: &Vector3<f64>, out: &mut [f64]) {
+    let m = (p - fr.pos).cross(force);
+    for &c in deps {
+        out[c] += col(&fr.vel_partial, c).dot(force) + col(&fr.omega_partial, c).dot(&m);
+    }
+}
+
+/// The anchor of a point at `position` in `body`'s frame: on a flexible link,
+/// its station is the component along the axis and the rest is an offset in
+/// the section.
+pub fn anchor_of(model: &Model, body: BodyId, position: &Vector3<f64>) -> Anchor {
+    match model.bodies[body].flexible {
+        None => Anchor { body, station: None, offset: *position },
+        Some(f) => {
+            let link = &model.flexible[f];
+            let sc = StationConsts::new(model, f, position.dot(&link.axis));
+            let offset = position - sc.x * link.axis.into_inner();
+            Anchor { body, station: Some(sc), offset }
+        }
+    }
+}
+
+fn anchor_dependencies(model: &Model, deps: &[Vec<usize>], a: &Anchor) -> Vec<usize> {
+    let mut d = deps[a.body].clone();
+    if let Some(sc) = &a.station {
+        let link = &model.flexible[sc.flex];
+        d.extend(link.coord_offset..link.coord_offset + link.n_dof());
+        d.sort_unstable();
+        d.dedup();
+    }
+    d
 }
 
 /// `M[r][c] += w V_rᵀ V_c` (upper triangle, `idx` ascending) and `f[r] += V_rᵀ F`
@@ -533,7 +840,7 @@ fn dependencies(model: &Model) -> Vec<Vec<usize>> {
         let mut d = deps[joint.parent].clone();
         if let Some(f) = model.bodies[joint.parent].flexible {
             let link = &model.flexible[f];
-            d.extend(link.coord_offset..link.coord_offset + link.beam.n_dof());
+            d.extend(link.coord_offset..link.coord_offset + link.n_dof());
         }
         d.extend(joint.coord);
         d.sort_unstable();
@@ -544,9 +851,14 @@ fn dependencies(model: &Model) -> Vec<Vec<usize>> {
 }
 
 /// Musculotendon length of muscle `i` at coordinates `q` [m]:
-/// `l_mt = l_mt(0) − Σ_j ∫_0^{q_j} r_j(φ) dφ`.
+/// `l_mt = l_mt(0) − Σ_j ∫_0^{q_j} r_j(φ) dφ`, or the length of its
+/// geometric path `Σ_k |p_{k+1} − p_k|` (then this runs the kinematics; use
+/// [`muscle_lengths`] for all muscles at once).
 pub fn musculotendon_length(model: &Model, i: usize, q: &[f64]) -> f64 {
     let mu = &model.muscles[i];
+    if !mu.path_points.is_empty() {
+        return muscle_lengths(model, q)[i];
+    }
     let mut l = mu.length_at_zero;
     for (j, arm) in &mu.moment_arms {
         if let Some(c) = model.joints[*j].coord {
@@ -554,6 +866,30 @@ pub fn musculotendon_length(model: &Model, i: usize, q: &[f64]) -> f64 {
         }
     }
     l
+}
+
+/// Musculotendon lengths of every muscle at generalized coordinates `q` [m].
+pub fn muscle_lengths(model: &Model, q: &[f64]) -> Vec<f64> {
+    let mut d = Dynamics::new(model);
+    let u = vec![0.0; model.n_coords];
+    d.fwd_kinematics(q, &u);
+    (0..model.muscles.len())
+        .map(|i| {
+            let ids = &d.muscle_anchors[i];
+            if ids.is_empty() {
+                let mu = &model.muscles[i];
+                let mut l = mu.length_at_zero;
+                for (j, arm) in &mu.moment_arms {
+                    if let Some(c) = model.joints[*j].coord {
+                        l -= arm.integral(q[c]);
+                    }
+                }
+                l
+            } else {
+                ids.windows(2).map(|w| (d.anchor_position(w[1]) - d.anchor_position(w[0])).norm()).sum()
+            }
+        })
+        .collect()
 }
 
 /// Build the ODE state `[q, u, muscle states]` from coordinates, speeds and
@@ -597,13 +933,13 @@ pub fn locked_joint_modes(model: &Model, q: &[f64]) -> Result<sinew_beam::Modes,
     y[..n].copy_from_slice(q);
     let mut dynamics = Dynamics::new(model);
     let (q0, u0, _) = dynamics.split(&y);
-    kinematics::fwd_kinematics(model, q0, u0, &mut dynamics.ws.frames);
+    dynamics.fwd_kinematics(q0, u0);
     dynamics.fwd_assemble(q0, u0);
     let mass = dynamics.ws.mass.view((nj, nj), (n - nj, n - nj)).into_owned();
     let mut k = DMatrix::zeros(n - nj, n - nj);
     for (f, link) in model.flexible.iter().enumerate() {
         let o = link.coord_offset - nj;
-        let nf = link.beam.n_dof();
+        let nf = link.n_dof();
         k.view_mut((o, o), (nf, nf)).copy_from(&dynamics.beams[f].stiffness);
     }
     sinew_beam::natural_frequencies(&mass, &k).map_err(ModesError::Eigen)
@@ -636,10 +972,23 @@ pub fn characteristic_scales(model: &Model) -> Vec<f64> {
             .sum();
         let (l, ei) = (link.beam.length(), link.ei());
         let d = (g * (link.mass_per_length * l.powi(4) / (8.0 * ei) + carried * l.powi(3) / (3.0 * ei))).max(1e-6 * l);
-        for i in 0..link.beam.n_dof() {
-            let v = if i % 2 == 0 { d } else { 1.5 * d / l };
+        let pi2l = std::f64::consts::FRAC_PI_2 / l;
+        for i in 0..link.n_dof() {
+            let (v, w) = match link.field_of(i) {
+                (sinew_model::FlexField::Bending(_), k) => (if k % 2 == 0 { d } else { 1.5 * d / l }, omega.max(1.0)),
+                // Twist: 1 mrad, a bone's physiological order; its own first frequency π/2L √(GJ/i_p).
+                (sinew_model::FlexField::Torsion, _) => {
+                    let gj = link.torsion.map_or(1.0, |t| t.gj);
+                    (1e-3, pi2l * (gj / link.rotary_inertia_per_length.max(f64::MIN_POSITIVE)).sqrt())
+                }
+                // Stretch: the static elongation under the weight carried, g (ρL + M) L / EA.
+                (sinew_model::FlexField::Axial, _) => {
+                    let ea = link.axial.map_or(1.0, |a| a.ea);
+                    ((g * (link.mass_per_length * l + carried) * l / ea).max(1e-9 * l), pi2l * (ea / link.mass_per_length).sqrt())
+                }
+            };
             s[link.coord_offset + i] = v;
-            s[n + link.coord_offset + i] = v * omega.max(1.0);
+            s[n + link.coord_offset + i] = v * w;
         }
     }
     for (i, m) in model.muscles.iter().enumerate() {

@@ -125,6 +125,11 @@ struct Flex {
     rho: f64,
     spec_index: usize,
     tip: Option<(f64, Vector3<f64>, Matrix3<f64>)>,
+    planes: usize,
+    i2: f64,
+    ip: f64,
+    torsion: Option<Torsion>,
+    axial: Option<Axial>,
 }
 
 pub(crate) fn compile(spec: &ModelSpec, y: &Ctx<'_>, urdf_text: &str, urdf_file: &Path) -> R<Model> {
@@ -228,7 +233,66 @@ pub(crate) fn compile(spec: &ModelSpec, y: &Ctx<'_>, urdf_text: &str, urdf_file:
                 Some((m, d, i_com))
             }
         };
-        flex.push(Flex { link, axis, bending, beam, rho, spec_index: i, tip });
+        let pl = p.key("bending_planes");
+        let planes = match f.bending_planes {
+            1 => 1,
+            2 => 2,
+            k => return Err(y.invalid(&pl, "1 or 2 (bending planes)", k.to_string())),
+        };
+        let i2 = match f.second_moment_of_area_2 {
+            Some(v) => {
+                let v = y.positive(&p.key("second_moment_of_area_2"), v, "m^4")?;
+                if planes == 1 {
+                    return Err(y.invalid(&p.key("second_moment_of_area_2"), "bending_planes: 2 (a second-plane I is used only then)", "bending_planes: 1"));
+                }
+                v
+            }
+            None => f.second_moment_of_area,
+        };
+        let ip_field = |tp: Option<&TorsionSpec>| -> R<f64> {
+            match (f.rotary_inertia_per_length, tp.and_then(|t| t.rotary_inertia_per_length)) {
+                (Some(_), Some(_)) => Err(y.invalid(
+                    &p.key("torsion").key("rotary_inertia_per_length"),
+                    "rotary_inertia_per_length given once (on the link or in torsion)",
+                    "both",
+                )),
+                (Some(v), None) => y.non_negative(&p.key("rotary_inertia_per_length"), v, "kg m"),
+                (None, Some(v)) => y.positive(&p.key("torsion").key("rotary_inertia_per_length"), v, "kg m"),
+                (None, None) => Ok(0.0),
+            }
+        };
+        let ip = ip_field(f.torsion.as_ref())?;
+        let torsion = match &f.torsion {
+            None => None,
+            Some(t) => {
+                let tp = p.key("torsion");
+                let g = y.positive(&tp.key("shear_modulus"), t.shear_modulus, "Pa")?;
+                let j = y.positive(&tp.key("torsion_constant"), t.torsion_constant, "m^4")?;
+                let damping = y.non_negative(&tp.key("damping"), t.damping, "s")?;
+                if ip <= 0.0 {
+                    return Err(y.invalid(
+                        &p.key("rotary_inertia_per_length"),
+                        "a number > 0 [kg m] (a twisting link needs its section inertia about the axis)",
+                        "0 or absent",
+                    ));
+                }
+                Some(Torsion { gj: g * j, damping })
+            }
+        };
+        let axial = match &f.axial {
+            None => None,
+            Some(a) => {
+                let ap = p.key("axial");
+                let area = match (a.area, f.area) {
+                    (Some(v), _) => y.positive(&ap.key("area"), v, "m²")?,
+                    (None, Some(v)) => v,
+                    (None, None) => return Err(y.invalid(&ap.key("area"), "a cross-section area [m²] (here or as the link's area)", "none")),
+                };
+                let damping = y.non_negative(&ap.key("damping"), a.damping, "s")?;
+                Some(Axial { ea: f.youngs_modulus * area, damping })
+            }
+        };
+        flex.push(Flex { link, axis, bending, beam, rho, spec_index: i, tip, planes, i2, ip, torsion, axial });
     }
 
     // Bodies and joints in tree order.
@@ -340,8 +404,14 @@ pub(crate) fn compile(spec: &ModelSpec, y: &Ctx<'_>, urdf_text: &str, urdf_file:
             damping: s.damping,
             yield_strain: s.yield_strain,
             coord_offset: offset,
+            bending_planes: f.planes,
+            second_moment_2: f.i2,
+            rotary_inertia_per_length: f.ip,
+            torsion: f.torsion,
+            axial: f.axial,
+            geometric_stiffening: s.geometric_stiffening,
         });
-        offset += f.beam.n_dof();
+        offset += flexible.last().map_or(0, FlexibleLink::n_dof);
     }
     let n_coords = offset;
 
@@ -390,8 +460,31 @@ pub(crate) fn compile(spec: &ModelSpec, y: &Ctx<'_>, urdf_text: &str, urdf_file:
         if spec.muscles[..i].iter().any(|o| o.name == ms.name) {
             return Err(y.invalid(&p.key("name"), "a unique muscle name", format!("{:?} a second time", ms.name)));
         }
-        muscles.push(compile_muscle(y, &p, ms, &moving_joint)?);
+        let body = |bp: &FieldPath, name: &str| -> R<BodyId> {
+            bodies.iter().position(|b| b.name == name).ok_or_else(|| {
+                y.invalid(bp, format!("the name of a URDF link (one of: {})", link_names()), format!("{name:?}"))
+            })
+        };
+        muscles.push(compile_muscle(y, &p, ms, &moving_joint, &body, &flexible)?);
     }
+
+    let lp = root.key("joint_limits");
+    let jl = &spec.joint_limits;
+    let joint_limits = if jl.enforce {
+        Some(LimitLaw {
+            stiffness: y.positive(&lp.key("stiffness"), jl.stiffness, "N m/radⁿ")?,
+            exponent: {
+                let n = y.positive(&lp.key("exponent"), jl.exponent, "-")?;
+                if n < 1.0 {
+                    return Err(y.invalid(&lp.key("exponent"), "a number >= 1 (a stop force with continuous stiffness)", n.to_string()));
+                }
+                n
+            },
+            dissipation: y.non_negative(&lp.key("dissipation"), jl.dissipation, "s/rad")?,
+        })
+    } else {
+        None
+    };
 
     Ok(Model {
         name: spec.name.clone(),
@@ -406,6 +499,7 @@ pub(crate) fn compile(spec: &ModelSpec, y: &Ctx<'_>, urdf_text: &str, urdf_file:
         flexible,
         muscles,
         passive_moments,
+        joint_limits,
         n_joint_coords,
         n_coords,
     })
@@ -425,6 +519,8 @@ fn compile_muscle(
     p: &FieldPath,
     ms: &MuscleSpec,
     moving_joint: &dyn Fn(&FieldPath, &str) -> R<JointId>,
+    body: &dyn Fn(&FieldPath, &str) -> R<BodyId>,
+    flexible: &[FlexibleLink],
 ) -> R<Muscle> {
     let f_o = y.positive(&p.key("max_isometric_force"), ms.max_isometric_force, "N")?;
     let l_o = y.positive(&p.key("optimal_fiber_length"), ms.optimal_fiber_length, "m")?;
@@ -506,16 +602,50 @@ fn compile_muscle(
 
     // Path.
     let pp = p.key("path");
-    let length_at_zero = y.positive(&pp.key("length_at_zero"), ms.path.length_at_zero, "m")?;
+    if let Some(points) = &ms.path.points {
+        if ms.path.length_at_zero.is_some() || ms.path.moment_arms.is_some() {
+            return Err(y.invalid(&pp, "either points (a geometric path) or length_at_zero + moment_arms", "both"));
+        }
+        let lp = pp.key("points");
+        if points.len() < 2 {
+            return Err(y.invalid(&lp, "at least 2 points (origin and insertion)", format!("{} point(s)", points.len())));
+        }
+        let mut path_points = Vec::with_capacity(points.len());
+        for (k, pt) in points.iter().enumerate() {
+            let ep = lp.index(k);
+            let b = body(&ep.key("body"), &pt.body)?;
+            let position = y.vec3(&ep.key("position"), &pt.position, "m")?;
+            if let Some(fl) = flexible.iter().find(|f| f.body == b) {
+                let s = position.dot(&fl.axis);
+                if !(-1e-9..=fl.beam.length() + 1e-9).contains(&s) {
+                    return Err(y.invalid(
+                        &ep.key("position"),
+                        format!("a point whose component along the beam axis of flexible link {:?} is in [0, {}] m", pt.body, fl.beam.length()),
+                        format!("{s} m"),
+                    ));
+                }
+            }
+            path_points.push(PathPoint { body: b, position });
+        }
+        if path_points.windows(2).all(|w| w[0].body == w[1].body) {
+            return Err(y.invalid(&lp, "points on at least two different links (a muscle must cross a joint)", format!("every point on {:?}", points[0].body)));
+        }
+        return Ok(Muscle { name: ms.name.clone(), mtu, length_at_zero: 0.0, moment_arms: Vec::new(), path_points });
+    }
+    let Some(length_at_zero) = ms.path.length_at_zero else {
+        return Err(y.invalid(&pp, "a path with points, or with length_at_zero [m] and moment_arms", "no length_at_zero and no points"));
+    };
+    let length_at_zero = y.positive(&pp.key("length_at_zero"), length_at_zero, "m")?;
     let map = pp.key("moment_arms");
-    if ms.path.moment_arms.is_empty() {
+    let arms = ms.path.moment_arms.as_deref().unwrap_or(&[]);
+    if arms.is_empty() {
         return Err(y.invalid(&map, "at least one moment arm (a muscle must cross a joint)", "an empty list"));
     }
-    let mut moment_arms = Vec::with_capacity(ms.path.moment_arms.len());
-    for (k, ma) in ms.path.moment_arms.iter().enumerate() {
+    let mut moment_arms = Vec::with_capacity(arms.len());
+    for (k, ma) in arms.iter().enumerate() {
         let ep = map.index(k);
         let joint = moving_joint(&ep.key("joint"), &ma.joint)?;
-        if ms.path.moment_arms[..k].iter().any(|o| o.joint == ma.joint) {
+        if arms[..k].iter().any(|o| o.joint == ma.joint) {
             return Err(y.invalid(&ep.key("joint"), "a joint not already listed in this muscle's moment_arms", format!("{:?} a second time", ma.joint)));
         }
         let poly = match (&ma.polynomial, &ma.pigeon_mm_deg) {
@@ -541,5 +671,5 @@ fn compile_muscle(
         .map_err(|e| y.muscle_err(&ep, e))?;
         moment_arms.push((joint, poly));
     }
-    Ok(Muscle { name: ms.name.clone(), mtu, length_at_zero, moment_arms })
+    Ok(Muscle { name: ms.name.clone(), mtu, length_at_zero, moment_arms, path_points: Vec::new() })
 }

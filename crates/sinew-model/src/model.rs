@@ -43,6 +43,8 @@ pub struct Model {
     pub muscles: Vec<Muscle>,
     /// Passive joint moments, paper eq. 2.14.
     pub passive_moments: Vec<PassiveMoment>,
+    /// Compliant stops at the joints' `limits`, or `None` if not enforced.
+    pub joint_limits: Option<LimitLaw>,
     /// Number of joint coordinates (moving joints).
     pub n_joint_coords: usize,
     /// Total number of generalized coordinates (joint + flex).
@@ -159,8 +161,60 @@ pub struct Joint {
     pub coord: Option<usize>,
 }
 
+/// A compliant joint stop, `Q = −k δⁿ (1 + 3/2 c δ̇)`, `Q ≤ 0` toward the
+/// range (Hunt & Crossley 1975 form), `δ` the penetration beyond a limit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LimitLaw {
+    /// k [N m/radⁿ or N/mⁿ].
+    pub stiffness: f64,
+    /// n (dimensionless).
+    pub exponent: f64,
+    /// c [s/rad or s/m].
+    pub dissipation: f64,
+}
+
+/// Torsion properties of a flexible link.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Torsion {
+    /// Torsional stiffness GJ [N m²].
+    pub gj: f64,
+    /// Stiffness-proportional damping β [s].
+    pub damping: f64,
+}
+
+/// Axial properties of a flexible link.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Axial {
+    /// Axial stiffness EA [N].
+    pub ea: f64,
+    /// Stiffness-proportional damping β [s].
+    pub damping: f64,
+}
+
+/// Which field a flex coordinate belongs to (see [`FlexibleLink::field_of`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FlexField {
+    /// Bending toward `bending` (plane 0) or toward `axis × bending` (plane 1):
+    /// Hermite dofs `[w_1, θ_1, …]`.
+    Bending(usize),
+    /// Twist φ about the axis (linear dofs).
+    Torsion,
+    /// Axial stretch u_a (linear dofs).
+    Axial,
+}
+
 /// A flexible link: Euler–Bernoulli beam clamped at its body frame origin in
 /// the body (rotating) frame, paper §2.
+///
+/// Its coordinates, from `coord_offset`, are in blocks: bending toward
+/// `bending` (`2n`), bending toward `axis × bending` if `bending_planes == 2`
+/// (`2n`), twist if `torsion` (`n`), stretch if `axial` (`n`).
+///
+/// A material point at station `x` (offset `d` ⟂ axis in the section) is at
+/// `(x + u_a − s) e_a + w e_b + v e_n + R_s d` in the body frame, where
+/// `s = ½ ∫₀ˣ (w'² + v'²)` is the shortening of the bent axis (kept only with
+/// `geometric_stiffening`), and the section rotates by
+/// `R_s = Rot(e_n, w') Rot(−e_b, v') Rot(e_a, φ)`.
 #[derive(Debug, Clone)]
 pub struct FlexibleLink {
     /// Carrier body.
@@ -185,13 +239,126 @@ pub struct FlexibleLink {
     pub yield_strain: Option<f64>,
     /// Index of this link's first flex coordinate in `q`.
     pub coord_offset: usize,
+    /// 1 or 2 bending planes.
+    pub bending_planes: usize,
+    /// Second moment of area for bending toward `axis × bending` [m⁴].
+    pub second_moment_2: f64,
+    /// Section mass moment of inertia about the axis per length i_p [kg m].
+    pub rotary_inertia_per_length: f64,
+    /// Twist, if modelled.
+    pub torsion: Option<Torsion>,
+    /// Stretch, if modelled.
+    pub axial: Option<Axial>,
+    /// Axial shortening of the bent axis kept in the kinematics (geometric stiffening).
+    pub geometric_stiffening: bool,
 }
 
 impl FlexibleLink {
-    /// Bending stiffness EI [N m²].
+    /// Bending stiffness EI [N m²] toward `bending`.
     pub fn ei(&self) -> f64 {
         self.youngs_modulus * self.second_moment
     }
+    /// Bending stiffness EI [N m²] of plane `p` (0: toward `bending`, 1: toward `axis × bending`).
+    pub fn ei_plane(&self, p: usize) -> f64 {
+        if p == 0 { self.ei() } else { self.youngs_modulus * self.second_moment_2 }
+    }
+    /// Unit normal `e_n = axis × bending` (body frame), the second bending direction.
+    pub fn normal(&self) -> Vector3<f64> {
+        self.axis.cross(&self.bending)
+    }
+    /// Number of flex coordinates of this link.
+    pub fn n_dof(&self) -> usize {
+        let n = self.beam.n_elements();
+        self.bending_planes * 2 * n + usize::from(self.torsion.is_some()) * n + usize::from(self.axial.is_some()) * n
+    }
+    /// Offset (within this link's block) of bending plane `p`'s coordinates.
+    pub fn bending_offset(&self, p: usize) -> usize {
+        p * self.beam.n_dof()
+    }
+    /// Offset (within this link's block) of the twist coordinates.
+    pub fn torsion_offset(&self) -> Option<usize> {
+        self.torsion.map(|_| self.bending_planes * self.beam.n_dof())
+    }
+    /// Offset (within this link's block) of the stretch coordinates.
+    pub fn axial_offset(&self) -> Option<usize> {
+        self.axial.map(|_| self.bending_planes * self.beam.n_dof() + usize::from(self.torsion.is_some()) * self.beam.n_elements())
+    }
+    /// Field and index within the field of local coordinate `i`.
+    pub fn field_of(&self, i: usize) -> (FlexField, usize) {
+        let nb = self.beam.n_dof();
+        if i < self.bending_planes * nb {
+            return (FlexField::Bending(i / nb), i % nb);
+        }
+        let r = i - self.bending_planes * nb;
+        let n = self.beam.n_elements();
+        if self.torsion.is_some() && r < n { (FlexField::Torsion, r) } else { (FlexField::Axial, r % n) }
+    }
+    /// Name suffix of local coordinate `i`: `flex<k>` (1-based) for the first
+    /// bending plane, as in the single-plane model, `flexn<k>` for the second,
+    /// `twist<k>` and `stretch<k>` for the node values of the linear fields.
+    pub fn coord_name(&self, i: usize) -> String {
+        match self.field_of(i) {
+            (FlexField::Bending(0), k) => format!("flex{}", k + 1),
+            (FlexField::Bending(_), k) => format!("flexn{}", k + 1),
+            (FlexField::Torsion, k) => format!("twist{}", k + 1),
+            (FlexField::Axial, k) => format!("stretch{}", k + 1),
+        }
+    }
+    /// Whether this is the paper's field set: one bending plane, no twist, no stretch.
+    pub fn is_planar(&self) -> bool {
+        self.bending_planes == 1 && self.torsion.is_none() && self.axial.is_none()
+    }
+    /// Surface strain at station `x` from this link's coordinates `qf`:
+    /// planar links report `ε = −c w''` at the `+bending` surface (sign as in
+    /// the paper); otherwise the extreme fibre strain of a section of radius
+    /// `c`, `ε_a ± c √(w''² + v''²)`, whichever is larger in magnitude
+    /// (`ε_a = u_a'` the axial strain).
+    pub fn surface_strain(&self, qf: &[f64], x: f64) -> f64 {
+        let nb = self.beam.n_dof();
+        let c = self.surface_distance;
+        let w2 = self.beam.curvature(&qf[..nb], x);
+        if self.is_planar() {
+            return -c * w2;
+        }
+        let v2 = if self.bending_planes == 2 { self.beam.curvature(&qf[nb..2 * nb], x) } else { 0.0 };
+        let ea = match self.axial_offset() {
+            Some(o) => self.beam.linear_shape(x).entries().iter().map(|e| e.dn * qf[o + e.dof]).sum(),
+            None => 0.0,
+        };
+        let k = c * (w2 * w2 + v2 * v2).sqrt();
+        if (ea + k).abs() >= (ea - k).abs() { ea + k } else { ea - k }
+    }
+    /// The surface strain of largest magnitude along the link (signed, as
+    /// [`FlexibleLink::surface_strain`]) and its station [m]. Curvatures are
+    /// linear and the axial strain constant in each element, so the extreme
+    /// lies at an element end; both sides of every node are checked.
+    pub fn max_abs_surface_strain(&self, qf: &[f64]) -> (f64, f64) {
+        if self.is_planar() {
+            return self.beam.max_abs_strain(&qf[..self.beam.n_dof()], self.surface_distance);
+        }
+        let h = self.beam.element_length();
+        let mut best = (0.0f64, 0.0);
+        for e in 0..self.beam.n_elements() {
+            let (a, b) = (e as f64 * h, (e + 1) as f64 * h);
+            // Just inside the element so its own curvature is used at both ends.
+            for x in [a + 1e-7 * h, b - 1e-7 * h] {
+                let s = self.surface_strain(qf, x);
+                if s.abs() > best.0.abs() {
+                    best = (s, x.clamp(0.0, self.beam.length()));
+                }
+            }
+        }
+        best
+    }
+}
+
+/// A point of a geometric muscle path.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PathPoint {
+    /// Body it is fixed in.
+    pub body: BodyId,
+    /// Position in the body frame [m].
+    pub position: Vector3<f64>,
 }
 
 /// A musculotendon actuator with a moment-arm path.
@@ -206,6 +373,9 @@ pub struct Muscle {
     /// Moment arm polynomial per crossed joint (index into `Model::joints`).
     /// `l_mt(q) = length_at_zero − Σ_j ∫_0^{q_j} r_j(φ) dφ`, so `r_j = −∂l_mt/∂q_j`.
     pub moment_arms: Vec<(JointId, MomentArmPolynomial)>,
+    /// A geometric path instead (if non-empty): `l_mt = Σ |p_{k+1} − p_k|`,
+    /// and the generalized force on every speed `u_r` is `−F_t ∂l_mt/∂q_r`.
+    pub path_points: Vec<PathPoint>,
 }
 
 /// A passive joint moment (paper eq. 2.14) on one joint.

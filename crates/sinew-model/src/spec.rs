@@ -30,6 +30,57 @@ pub struct ModelSpec {
     /// Musculotendon actuators. Default: none.
     #[serde(default)]
     pub muscles: Vec<MuscleSpec>,
+    /// Compliant stops at the URDF `<limit>`s. Default: enforced, with the
+    /// default law (see [`JointLimitsSpec`]).
+    #[serde(default)]
+    pub joint_limits: JointLimitsSpec,
+}
+
+/// Joint limits: a compliant one-sided stop at each URDF `<limit lower upper>`
+/// of a revolute or prismatic joint, `Q = −k δⁿ (1 + 3/2 c δ̇)` (Hunt–Crossley
+/// form, never pulling), `δ` the penetration beyond the limit.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointLimitsSpec {
+    /// Whether the limits act. Default `true`.
+    #[serde(default = "default_true")]
+    pub enforce: bool,
+    /// k [N m/radⁿ for revolute, N/mⁿ for prismatic]. Default 5e4.
+    #[serde(default = "default_limit_stiffness")]
+    pub stiffness: f64,
+    /// n (dimensionless). Default 1.
+    #[serde(default = "default_limit_exponent")]
+    pub exponent: f64,
+    /// c [s/rad or s/m]. Default 0.5.
+    #[serde(default = "default_limit_dissipation")]
+    pub dissipation: f64,
+}
+
+impl Default for JointLimitsSpec {
+    fn default() -> Self {
+        JointLimitsSpec {
+            enforce: true,
+            stiffness: default_limit_stiffness(),
+            exponent: default_limit_exponent(),
+            dissipation: default_limit_dissipation(),
+        }
+    }
+}
+
+fn default_true() -> bool {
+    true
+}
+fn default_limit_stiffness() -> f64 {
+    5.0e4
+}
+fn default_limit_exponent() -> f64 {
+    1.0
+}
+fn default_limit_dissipation() -> f64 {
+    0.5
+}
+fn default_planes() -> i64 {
+    1
 }
 
 fn default_gravity() -> [f64; 3] {
@@ -87,6 +138,58 @@ pub struct FlexibleLinkSpec {
     /// A rigid body carried at the beam tip. Optional.
     #[serde(default)]
     pub tip_body: Option<TipBodySpec>,
+    /// Number of bending planes, 1 (toward `bending_direction` only) or 2 (also
+    /// toward `axis × bending_direction`). Default 1.
+    #[serde(default = "default_planes")]
+    pub bending_planes: i64,
+    /// Second moment of area for bending toward `axis × bending_direction` [m⁴].
+    /// Default: `second_moment_of_area`.
+    #[serde(default)]
+    pub second_moment_of_area_2: Option<f64>,
+    /// Mass moment of inertia of the cross-section about the axis, per unit
+    /// length, i_p [kg m] (the segment's, soft tissue included). Default 0
+    /// (required > 0 with `torsion`).
+    #[serde(default)]
+    pub rotary_inertia_per_length: Option<f64>,
+    /// Twist about the axis (linear elements). Optional: no twist if absent.
+    #[serde(default)]
+    pub torsion: Option<TorsionSpec>,
+    /// Axial stretch (linear elements). Optional: inextensible if absent.
+    #[serde(default)]
+    pub axial: Option<AxialSpec>,
+    /// Axial shortening of the bent neutral axis in the kinematics, which
+    /// gives centrifugal and axial-load (geometric) stiffening. Default `true`.
+    #[serde(default = "default_true")]
+    pub geometric_stiffening: bool,
+}
+
+/// Torsion of a flexible link: strain energy `½ ∫ GJ φ'² dx`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TorsionSpec {
+    /// Shear modulus G [Pa].
+    pub shear_modulus: f64,
+    /// Torsion constant J [m⁴] (polar moment of area for a circular tube).
+    pub torsion_constant: f64,
+    /// Mass moment of inertia about the axis per length i_p [kg m]; an
+    /// alternative place for the link's `rotary_inertia_per_length`.
+    #[serde(default)]
+    pub rotary_inertia_per_length: Option<f64>,
+    /// Stiffness-proportional damping β [s]: `C = β K_torsion`. Default 0.
+    #[serde(default)]
+    pub damping: f64,
+}
+
+/// Axial stretch of a flexible link: strain energy `½ ∫ EA u_a'² dx`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxialSpec {
+    /// Cross-section area A [m²] (bone only). Default: the link's `area`.
+    #[serde(default)]
+    pub area: Option<f64>,
+    /// Stiffness-proportional damping β [s]: `C = β K_axial`. Default 0.
+    #[serde(default)]
+    pub damping: f64,
 }
 
 /// A rigid body fixed to a beam's tip (the paper's load M_w, J_w).
@@ -320,14 +423,31 @@ pub enum ForceVelocitySpec {
     },
 }
 
-/// Musculotendon path: length at zero plus moment arms.
+/// Musculotendon path: either `length_at_zero` plus `moment_arms`
+/// (polynomials per joint), or `points` (a geometric path through via points).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PathSpec {
     /// l_mt with every crossed joint at 0 [m].
-    pub length_at_zero: f64,
+    #[serde(default)]
+    pub length_at_zero: Option<f64>,
     /// Moment arm per crossed joint.
-    pub moment_arms: Vec<MomentArmSpec>,
+    #[serde(default)]
+    pub moment_arms: Option<Vec<MomentArmSpec>>,
+    /// Origin, via points and insertion, in order: `l_mt = Σ |p_{k+1} − p_k|`.
+    #[serde(default)]
+    pub points: Option<Vec<PathPointSpec>>,
+}
+
+/// A point of a geometric muscle path, fixed in a link (on a flexible link it
+/// moves with the bent bone at its station along the axis).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PathPointSpec {
+    /// URDF link name.
+    pub body: String,
+    /// Position in the link frame [m].
+    pub position: [f64; 3],
 }
 
 /// Moment arm about one joint, as a polynomial in the joint coordinate.

@@ -1,6 +1,7 @@
 //! Scenario files of sinew: which model to run, for how long, from which
-//! initial state, with which neural excitation per muscle, how often to
-//! write output and with which integrator tolerances.
+//! initial state, with which neural excitation per muscle, which joints
+//! follow a prescribed motion ([`Drive`]), how often to write output and with
+//! which integrator tolerances.
 //!
 //! The format is documented in `docs/scenario-format.md`. [`load`] reads a
 //! file, checks everything that can be checked without the model, and
@@ -15,6 +16,7 @@
 // ever built once, on the way out.
 #![allow(clippy::result_large_err)]
 
+mod drive;
 mod error;
 mod excitation;
 mod locate;
@@ -25,6 +27,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+pub use drive::{Drive, Motion, SplineEnds, SplineTable};
 pub use error::ScenarioError;
 use excitation::fmt_num;
 pub use excitation::{Excitation, Table, TableError};
@@ -75,6 +78,11 @@ pub struct Scenario {
     pub gravity: Option<[f64; 3]>,
     /// Constant extra torques (forces for prismatic joints) by joint name \[N·m\].
     pub extra_joint_torques: BTreeMap<String, f64>,
+    /// Joints that follow a prescribed motion θ(t) instead of moving freely,
+    /// in file order (each joint at most once). A driven joint's entry in
+    /// `initial_state.joints`, if any, is overridden: for t ≥ 0 the joint is
+    /// at θ(t) with speed θ̇(t).
+    pub drives: Vec<Drive>,
     locator: Locator,
 }
 
@@ -234,13 +242,20 @@ impl Scenario {
         self.excitation(muscle).map_or(0.0, |e| e.eval(t))
     }
 
-    /// Times in (0, duration) at which some excitation jumps, sorted and
-    /// without duplicates: the integrator should stop and restart there.
+    /// The drive of `joint`, if the scenario prescribes its motion.
+    pub fn drive(&self, joint: &str) -> Option<&Drive> {
+        self.drives.iter().find(|d| d.joint == joint)
+    }
+
+    /// Times in (0, duration) at which some excitation jumps or some drive's
+    /// θ̈ (or θ̇) jumps ([`Motion::discontinuities`]), sorted and without
+    /// duplicates: the integrator should stop and restart there.
     pub fn excitation_discontinuities(&self) -> Vec<f64> {
         let mut v: Vec<f64> = self
             .excitations
             .values()
             .flat_map(Excitation::discontinuities)
+            .chain(self.drives.iter().flat_map(|d| d.motion.discontinuities()))
             .filter(|&t| t > 0.0 && t < self.duration)
             .collect();
         v.sort_by(f64::total_cmp);
@@ -262,8 +277,9 @@ impl Scenario {
         grid(self.duration, self.strain_profile_interval)
     }
 
-    /// Every joint name used (in `initial_state.joints` and
-    /// `extra_joint_torques`), with its field path and line.
+    /// Every joint name used (in `initial_state.joints`,
+    /// `extra_joint_torques` and `drives`), with its field path and line.
+    /// Each must be a moving (non-fixed) joint of the model.
     pub fn joint_references(&self) -> Vec<NameRef> {
         let mut v = Vec::new();
         for name in self.initial_state.joints.keys() {
@@ -271,6 +287,9 @@ impl Scenario {
         }
         for name in self.extra_joint_torques.keys() {
             v.push(self.name_ref(NameKind::Joint, name, "extra_joint_torques"));
+        }
+        for d in &self.drives {
+            v.push(self.name_ref(NameKind::Joint, &d.joint, "drives"));
         }
         v
     }
@@ -649,6 +668,12 @@ impl Checker {
             extra_joint_torques.insert(name, tau);
         }
 
+        let mut drives = Vec::new();
+        for (joint, d) in raw.drives.unwrap_or_default().0 {
+            let motion = self.motion(&format!("drives.{joint}"), d)?;
+            drives.push(Drive { joint, motion });
+        }
+
         let name = self
             .file
             .file_stem()
@@ -669,6 +694,7 @@ impl Checker {
             integrator,
             gravity,
             extra_joint_torques,
+            drives,
             locator: self.locator,
         })
     }
@@ -717,6 +743,97 @@ impl Checker {
             rtol,
             atol,
             max_step,
+        })
+    }
+
+    /// `end` of a movement over `[start, end]`: finite and > `start`.
+    fn end_after(&self, field: &str, start: f64, end: f64) -> Result<f64, ScenarioError> {
+        if end.is_finite() && end > start {
+            Ok(end)
+        } else {
+            Err(self.invalid(
+                field,
+                format!("a time > start ({})", fmt_num(start)),
+                fmt_num(end),
+            ))
+        }
+    }
+
+    fn motion(&self, base: &str, raw: raw::RawDrive) -> Result<Motion, ScenarioError> {
+        let f = |k: &str| format!("{base}.{k}");
+        Ok(match raw {
+            raw::RawDrive::MinJerk {
+                from,
+                to,
+                start,
+                end,
+            } => {
+                let from = self.finite(&f("from"), from)?;
+                let to = self.finite(&f("to"), to)?;
+                let start = self.finite(&f("start"), start)?;
+                let end = self.end_after(&f("end"), start, end)?;
+                Motion::MinJerk {
+                    from,
+                    to,
+                    start,
+                    end,
+                }
+            }
+            raw::RawDrive::ConstantVelocity { from, rate } => Motion::ConstantVelocity {
+                from: self.finite(&f("from"), from)?,
+                rate: self.finite(&f("rate"), rate)?,
+            },
+            raw::RawDrive::Sine {
+                offset,
+                amplitude,
+                frequency,
+                phase,
+            } => {
+                let offset = self.finite(&f("offset"), offset)?;
+                let amplitude = self.finite(&f("amplitude"), amplitude)?;
+                if !(frequency.is_finite() && frequency >= 0.0) {
+                    return Err(self.invalid(
+                        &f("frequency"),
+                        "a frequency [Hz] ≥ 0 (finite)",
+                        fmt_num(frequency),
+                    ));
+                }
+                let phase = self.finite(&f("phase"), phase)?;
+                Motion::Sine {
+                    offset,
+                    amplitude,
+                    frequency,
+                    phase,
+                }
+            }
+            raw::RawDrive::Table {
+                time,
+                position,
+                ends,
+            } => Motion::Table(SplineTable::new(time, position, ends).map_err(|e| {
+                let field = match e.index {
+                    Some(i) => format!("{base}.{}[{i}]", e.list),
+                    None => format!("{base}.{}", e.list),
+                };
+                self.invalid(&field, e.expected, e.found)
+            })?),
+            raw::RawDrive::RampVelocity {
+                from,
+                rate,
+                start,
+                end,
+            } => {
+                let from = self.finite(&f("from"), from)?;
+                let rate = self.finite(&f("rate"), rate)?;
+                let start = self.finite(&f("start"), start)?;
+                let end = self.end_after(&f("end"), start, end)?;
+                Motion::RampVelocity {
+                    from,
+                    rate,
+                    start,
+                    end,
+                }
+            }
         })
     }
 

@@ -6,7 +6,7 @@ use std::marker::PhantomData;
 use serde::Deserialize;
 use serde::de::{self, MapAccess, Visitor};
 
-use crate::{FlexInit, MethodName};
+use crate::{FlexInit, MethodName, SplineEnds};
 
 /// A mapping from names to `T`, in file order, rejecting duplicate names.
 #[derive(Debug)]
@@ -72,6 +72,8 @@ pub(crate) struct RawScenario {
     pub gravity: Option<[f64; 3]>,
     #[serde(default)]
     pub extra_joint_torques: Option<NamedMap<f64>>,
+    #[serde(default)]
+    pub drives: Option<NamedMap<RawDrive>>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -200,4 +202,177 @@ pub(crate) struct RawIntegrator {
     pub atol: Option<f64>,
     #[serde(default)]
     pub max_step: Option<f64>,
+}
+
+// ---------------------------------------------------------------------------
+// Drives: `{ kind: min_jerk, from: 0, to: 1, start: 0, end: 1 }`.
+//
+// Read by hand rather than as a serde internally tagged enum: the tagged
+// form buffers the mapping, which loses the field paths and lines of errors
+// inside it, and its unknown-field message cannot name the fields of the
+// kind at hand. Here every value is read with its key on the path, and the
+// unknown/missing-field errors use the field list of the given kind.
+
+/// The `kind` of a drive.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub(crate) enum DriveKind {
+    MinJerk,
+    ConstantVelocity,
+    Sine,
+    Table,
+    RampVelocity,
+}
+
+impl DriveKind {
+    /// The keys allowed for this kind, `kind` first.
+    fn fields(self) -> &'static [&'static str] {
+        match self {
+            Self::MinJerk => &["kind", "from", "to", "start", "end"],
+            Self::ConstantVelocity => &["kind", "from", "rate"],
+            Self::Sine => &["kind", "offset", "amplitude", "frequency", "phase"],
+            Self::Table => &["kind", "time", "position", "ends"],
+            Self::RampVelocity => &["kind", "from", "rate", "start", "end"],
+        }
+    }
+}
+
+/// A drive as written, fields checked for presence per kind (values are
+/// range-checked later).
+#[derive(Debug)]
+pub(crate) enum RawDrive {
+    MinJerk {
+        from: f64,
+        to: f64,
+        start: f64,
+        end: f64,
+    },
+    ConstantVelocity {
+        from: f64,
+        rate: f64,
+    },
+    Sine {
+        offset: f64,
+        amplitude: f64,
+        frequency: f64,
+        phase: f64,
+    },
+    Table {
+        time: Vec<f64>,
+        position: Vec<f64>,
+        ends: SplineEnds,
+    },
+    RampVelocity {
+        from: f64,
+        rate: f64,
+        start: f64,
+        end: f64,
+    },
+}
+
+/// The numeric keys of a drive (any kind), in slot order.
+const DRIVE_NUMBERS: [&str; 9] = [
+    "from",
+    "to",
+    "start",
+    "end",
+    "rate",
+    "offset",
+    "amplitude",
+    "frequency",
+    "phase",
+];
+
+impl<'de> Deserialize<'de> for RawDrive {
+    fn deserialize<D: de::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = RawDrive;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str(
+                    "a drive mapping such as { kind: min_jerk, from, to, start, end } \
+                     (kinds: min_jerk, constant_velocity, sine, table, ramp_velocity)",
+                )
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<RawDrive, A::Error> {
+                let mut kind: Option<DriveKind> = None;
+                let mut num: [Option<f64>; DRIVE_NUMBERS.len()] = [None; DRIVE_NUMBERS.len()];
+                let mut time: Option<Vec<f64>> = None;
+                let mut position: Option<Vec<f64>> = None;
+                let mut ends: Option<SplineEnds> = None;
+                let mut seen: Vec<String> = Vec::new();
+                while let Some(key) = map.next_key::<String>()? {
+                    // Once the kind is known, a key it does not have is an
+                    // error right away (with the key's own line).
+                    if let Some(k) = kind
+                        && !k.fields().contains(&key.as_str())
+                    {
+                        return Err(de::Error::unknown_field(&key, k.fields()));
+                    }
+                    if seen.contains(&key) {
+                        return Err(de::Error::custom(format_args!("duplicate field `{key}`")));
+                    }
+                    match key.as_str() {
+                        "kind" => kind = Some(map.next_value()?),
+                        "time" => time = Some(map.next_value()?),
+                        "position" => position = Some(map.next_value()?),
+                        "ends" => ends = Some(map.next_value()?),
+                        k => match DRIVE_NUMBERS.iter().position(|n| *n == k) {
+                            Some(i) => num[i] = Some(map.next_value()?),
+                            None => {
+                                map.next_value::<de::IgnoredAny>()?;
+                            }
+                        },
+                    }
+                    seen.push(key);
+                }
+                let Some(kind) = kind else {
+                    return Err(de::Error::missing_field("kind"));
+                };
+                // Keys given before `kind` that this kind does not have.
+                if let Some(bad) = seen.iter().find(|k| !kind.fields().contains(&k.as_str())) {
+                    return Err(de::Error::unknown_field(bad, kind.fields()));
+                }
+                let get = |name: &str| {
+                    DRIVE_NUMBERS
+                        .iter()
+                        .position(|n| *n == name)
+                        .and_then(|i| num[i])
+                };
+                let req =
+                    |name: &'static str| get(name).ok_or_else(|| de::Error::missing_field(name));
+                let opt = |name: &'static str| get(name).unwrap_or(0.0);
+                Ok(match kind {
+                    DriveKind::MinJerk => RawDrive::MinJerk {
+                        from: req("from")?,
+                        to: req("to")?,
+                        start: opt("start"),
+                        end: req("end")?,
+                    },
+                    DriveKind::ConstantVelocity => RawDrive::ConstantVelocity {
+                        from: req("from")?,
+                        rate: req("rate")?,
+                    },
+                    DriveKind::Sine => RawDrive::Sine {
+                        offset: opt("offset"),
+                        amplitude: req("amplitude")?,
+                        frequency: req("frequency")?,
+                        phase: opt("phase"),
+                    },
+                    DriveKind::Table => RawDrive::Table {
+                        time: time.ok_or_else(|| de::Error::missing_field("time"))?,
+                        position: position.ok_or_else(|| de::Error::missing_field("position"))?,
+                        ends: ends.unwrap_or_default(),
+                    },
+                    DriveKind::RampVelocity => RawDrive::RampVelocity {
+                        from: req("from")?,
+                        rate: req("rate")?,
+                        start: opt("start"),
+                        end: req("end")?,
+                    },
+                })
+            }
+        }
+        d.deserialize_map(V)
+    }
 }

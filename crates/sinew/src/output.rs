@@ -15,8 +15,8 @@ pub fn state_names(model: &Model) -> Vec<String> {
     }
     for l in &model.flexible {
         let name = &model.bodies[l.body].name;
-        for i in 0..l.beam.n_dof() {
-            coords.push(format!("{name}.flex{}", i + 1));
+        for i in 0..l.n_dof() {
+            coords.push(format!("{name}.{}", l.coord_name(i)));
         }
     }
     let mut names = coords.clone();
@@ -128,7 +128,7 @@ pub fn timeseries_row(
         }
     }
     for (f, l) in model.flexible.iter().enumerate() {
-        let qf = &y[l.coord_offset..l.coord_offset + l.beam.n_dof()];
+        let qf = &y[l.coord_offset..l.coord_offset + l.n_dof()];
         let s = strains[f];
         row.extend_from_slice(&[
             qf[l.beam.tip_deflection_dof()],
@@ -147,8 +147,8 @@ pub fn link_strains(model: &Model, y: &[f64]) -> Vec<LinkStrain> {
         .flexible
         .iter()
         .map(|l| {
-            let qf = &y[l.coord_offset..l.coord_offset + l.beam.n_dof()];
-            let (e, x) = l.beam.max_abs_strain(qf, l.surface_distance);
+            let qf = &y[l.coord_offset..l.coord_offset + l.n_dof()];
+            let (e, x) = l.max_abs_surface_strain(qf);
             LinkStrain { max_strain: e.abs(), x }
         })
         .collect()
@@ -170,11 +170,19 @@ pub fn column_unit(name: &str) -> &'static str {
     if name.starts_with("energy.") {
         return "J";
     }
-    // Flex coordinates alternate nodal deflection [m] and slope [rad].
-    let flex = |s: &str| s.strip_prefix("flex").and_then(|i| i.parse::<usize>().ok());
+    // Flex coordinates alternate nodal deflection [m] and slope [rad] (both
+    // bending planes); twist nodes are rad, stretch nodes m.
+    let flex = |s: &str| s.strip_prefix("flexn").or_else(|| s.strip_prefix("flex")).and_then(|i| i.parse::<usize>().ok());
     let parts: Vec<&str> = name.split('.').collect();
+    let speed = last == "s";
+    let node = |pre: &str| parts.iter().rev().take(2).any(|p| p.strip_prefix(pre).is_some_and(|i| i.parse::<usize>().is_ok()));
+    if node("twist") {
+        return if speed { "rad/s" } else { "rad" };
+    }
+    if node("stretch") {
+        return if speed { "m/s" } else { "m" };
+    }
     if let Some(i) = parts.iter().rev().take(2).find_map(|p| flex(p)) {
-        let speed = last == "s";
         return match (i % 2 == 1, speed) {
             (true, false) => "m",
             (true, true) => "m/s",

@@ -14,7 +14,7 @@ use std::time::Instant;
 
 use anyhow::Context;
 use serde::Serialize;
-use sinew_dynamics::{Dynamics, Inputs};
+use sinew_dynamics::{Dynamics, Inputs, Prescribed};
 use sinew_integrate::{IntegrateError, Method, OdeSystem, RhsError, SolverOptions, Stats, Tolerances};
 use sinew_model::Model;
 use sinew_scenario::{Excitation, Scenario};
@@ -169,16 +169,33 @@ impl RunReport {
     }
 }
 
-/// The scenario bound to its model: excitation per model muscle, extra torques per joint coordinate.
+/// The scenario bound to its model: excitation per model muscle, extra
+/// torques per joint coordinate, prescribed motions per driven coordinate.
 struct Drive {
     excitations: Vec<Option<Excitation>>,
     joint_torques: Vec<f64>,
+    motions: Vec<(usize, sinew_scenario::Motion)>,
 }
 
 impl Drive {
     fn excitations_at(&self, t: f64, out: &mut [f64]) {
         for (o, e) in out.iter_mut().zip(&self.excitations) {
             *o = e.as_ref().map_or(0.0, |e| e.eval(t));
+        }
+    }
+    fn prescribed_at(&self, t: f64, out: &mut Vec<Prescribed>) {
+        out.clear();
+        for (c, m) in &self.motions {
+            let (q, u, udot) = m.eval(t);
+            out.push(Prescribed { coord: *c, q, u, udot });
+        }
+    }
+    /// `y` with the driven coordinates and speeds set to their prescribed values at `t`.
+    fn apply_to(&self, t: f64, n: usize, y: &mut [f64]) {
+        for (c, m) in &self.motions {
+            let (q, u, _) = m.eval(t);
+            y[*c] = q;
+            y[n + *c] = u;
         }
     }
 }
@@ -188,6 +205,7 @@ struct System<'m> {
     dynamics: Dynamics<'m>,
     drive: &'m Drive,
     exc: Vec<f64>,
+    prescribed: Vec<Prescribed>,
 }
 
 impl OdeSystem for System<'_> {
@@ -196,7 +214,8 @@ impl OdeSystem for System<'_> {
     }
     fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), RhsError> {
         self.drive.excitations_at(t, &mut self.exc);
-        let inputs = Inputs { excitations: &self.exc, joint_torques: &self.drive.joint_torques };
+        self.drive.prescribed_at(t, &mut self.prescribed);
+        let inputs = Inputs { excitations: &self.exc, joint_torques: &self.drive.joint_torques, prescribed: &self.prescribed };
         self.dynamics.derivatives(y, inputs, dydt).map_err(|e| RhsError::new(rhs_failure(&e)))
     }
 }
@@ -286,7 +305,19 @@ fn bind(path: &Path, scenario: &Scenario, model: &Model) -> anyhow::Result<(Driv
             path.display()
         );
     }
-    let drive = Drive { excitations, joint_torques };
+    let mut motions = Vec::new();
+    for d in &scenario.drives {
+        let c = model
+            .joint_id(&d.joint)
+            .and_then(|j| model.joints[j].coord)
+            .ok_or_else(|| unknown("moving joint", format!("drives.{}", d.joint), &d.joint, joint_names()))?;
+        // The drive wins over initial_state at t = 0.
+        let (q0, u0, _) = d.motion.eval(0.0);
+        q[c] = q0;
+        u[c] = u0;
+        motions.push((c, d.motion.clone()));
+    }
+    let drive = Drive { excitations, joint_torques, motions };
     // Default initial activation: the steady state (eq. 1.1) of the excitation
     // just before the run starts, so a step switched on at t = 0 starts from rest.
     let mut exc0 = vec![0.0; model.muscles.len()];
@@ -366,6 +397,7 @@ pub fn run_with_sink(
         .iter()
         .flatten()
         .flat_map(|e| e.discontinuities())
+        .chain(drive.motions.iter().flat_map(|(_, m)| m.discontinuities()))
         .filter(|&t| t > 0.0 && t < scenario.duration)
         .collect();
     breaks.sort_by(f64::total_cmp);
@@ -384,9 +416,16 @@ pub fn run_with_sink(
     // extra profile rows included, so a recorder rebuilds the files exactly.
     let publish_all = scenario.publish_interval <= scenario.output_interval * (1.0 + 1e-9);
     // One output sample: build it once, hand it to every consumer.
+    let mut yo = y0.clone();
+    let mut prescribed = Vec::new();
     let mut emit = |k: usize, t: f64, y: &[f64]| -> anyhow::Result<()> {
         drive.excitations_at(t, &mut exc);
-        builder.build(t, y, &exc, &drive.joint_torques)?;
+        drive.prescribed_at(t, &mut prescribed);
+        // Driven coordinates are reported at their prescribed values.
+        yo.copy_from_slice(y);
+        drive.apply_to(t, model.n_coords, &mut yo);
+        let y = &yo[..];
+        builder.build(t, y, &exc, &drive.joint_torques, &prescribed)?;
         files.row(&builder.row)?;
         data.push_row(&builder.row);
         if is_profile[k] {
@@ -412,7 +451,7 @@ pub fn run_with_sink(
     let progress = progress_bar(options.progress, scenario.duration);
     let start = Instant::now();
     emit(0, 0.0, &y0)?;
-    let mut system = System { dynamics: Dynamics::new(model), drive: &drive, exc: vec![0.0; model.muscles.len()] };
+    let mut system = System { dynamics: Dynamics::new(model), drive: &drive, exc: vec![0.0; model.muscles.len()], prescribed: Vec::new() };
     let mut stats = Stats::default();
     let mut y = y0.clone();
     let mut t0 = 0.0;

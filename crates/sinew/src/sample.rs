@@ -60,9 +60,9 @@ impl<'a> SampleBuilder<'a> {
     }
 
     /// Evaluate the row at `(t, y)` with excitations `exc` and extra joint torques.
-    pub(crate) fn build(&mut self, t: f64, y: &[f64], exc: &[f64], joint_torques: &[f64]) -> anyhow::Result<()> {
+    pub(crate) fn build(&mut self, t: f64, y: &[f64], exc: &[f64], joint_torques: &[f64], prescribed: &[sinew_dynamics::Prescribed]) -> anyhow::Result<()> {
         let model = self.model;
-        self.probe.derivatives(y, Inputs { excitations: exc, joint_torques }, &mut self.scratch)?;
+        self.probe.derivatives(y, Inputs { excitations: exc, joint_torques, prescribed }, &mut self.scratch)?;
         let strains: Vec<LinkStrain> = output::link_strains(model, y);
         let energy = self.probe.energy_after_evaluation(y)?;
         output::timeseries_row(&self.probe, t, y, exc, &energy, &strains, &mut self.row);
@@ -72,8 +72,8 @@ impl<'a> SampleBuilder<'a> {
     /// Strain profiles at `y` into `self.profiles`.
     pub(crate) fn build_profiles(&mut self, y: &[f64], layout: &Layout) {
         for (f, l) in self.model.flexible.iter().enumerate() {
-            let qf = &y[l.coord_offset..l.coord_offset + l.beam.n_dof()];
-            self.profiles[f] = l.beam.strain_profile(qf, l.surface_distance, &layout.links[f].stations);
+            let qf = &y[l.coord_offset..l.coord_offset + l.n_dof()];
+            self.profiles[f] = layout.links[f].stations.iter().map(|&x| l.surface_strain(qf, x)).collect();
         }
     }
 }
