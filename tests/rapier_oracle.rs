@@ -28,7 +28,11 @@
 //!   each substep (dt / iterations) recomputes the mass matrix and the
 //!   accelerations, so only `dt / iterations` matters for a contact-free
 //!   multibody (measured below: dt = 1/2000 with 4 iterations and dt = 1/8000
-//!   with 1 give the same history to f32 noise).
+//!   with 1 give bitwise-identical histories).
+//! - Rapier is first order in h = dt / iterations: on this swing its distance
+//!   to sinew halves with every halving of dt (4.5e-4, 2.3e-4 rad at the
+//!   elbow for dt = 1/4000, 1/8000 with 4 iterations), and its Richardson
+//!   extrapolation meets sinew at the f32 floor (1e-5 to 4e-5 rad).
 //! - URDF `<limit>` becomes a one-sided, inelastic (zero restitution), stiff
 //!   velocity constraint that is only active past the limit.
 //! - The URDF loader ignores an `<inertial>` `<origin rpy>` (only the
@@ -413,7 +417,8 @@ fn free_swing_matches_rapier() {
         assert!(d < 1e-6, "{name}: COM sinew {c:?} vs rapier {r:?}");
     }
 
-    // No URDF limit is reached (Rapier would then constrain, sinew not yet).
+    // No URDF limit is reached: this compares the free dynamics, not
+    // Rapier's inelastic limit constraint against sinew's compliant stop.
     for (j, name) in JOINTS.iter().enumerate() {
         let (lo, hi) = model.joints[model.joint_id(name).unwrap()].limits.expect("revolute joints have limits");
         let (mn, mx) = sinew.q.iter().fold((f64::MAX, f64::MIN), |(a, b), q| (a.min(q[j]), b.max(q[j])));
@@ -490,8 +495,11 @@ fn free_swing_conserves_energy() {
         drift / scale,
         rapier_drift / scale
     );
-    // Rapier for context: measured drift ~ (see report) — semi-implicit Euler
-    // with the f32 state and the implicit Coriolis term is not energy-exact.
+    // Rapier for context (its own KE + PE from its rigid bodies): drift
+    // 4.0e-3 J at dt = 1/2000 and 2.0e-3 J at 1/4000 (4 substeps), i.e.
+    // 8e-4 of the swing's KE at the finer step and first order in dt: its
+    // semi-implicit Euler with implicit Coriolis terms is not energy-exact.
+    // sinew (BDF, rtol 1e-10) drifts ~7e-9 J, ~3e-9 relative.
     assert!(scale > 1.0, "the swing is not trivial: KE max {scale} J");
     assert!((sinew.energy[0] - fine.energy[0]).abs() < 1e-4 * sinew.energy[0].abs(), "initial potential energies differ");
     assert!(drift < 1e-6 * scale, "sinew energy drift {drift:.3e} J out of {scale:.3} J");
@@ -500,12 +508,13 @@ fn free_swing_conserves_energy() {
 /// Swing the elbow into its upper URDF limit (flexion, 2.6 rad) in both
 /// simulators and compare where they come to rest.
 #[test]
-#[ignore = "needs sinew joint limits (issue 3)"]
 fn elbow_limit_matches_rapier() {
     // rigid_arm_limits.yaml: the same arm with viscous damping c on every
-    // joint (passive moments with k1 = k3 = 0) so that both come to rest;
-    // once sinew enforces limits its `joint_limits: { enforce: true }` line is
-    // uncommented. An elbow flexion spring (k = 8 N m/rad, rest 0.6 rad past
+    // joint (passive moments with k1 = k3 = 0) so that both come to rest.
+    // sinew enforces the URDF limits with its default compliant stop
+    // (k = 5e4 N m/rad, c = 0.5 s/rad); Rapier's are inelastic, one-sided and
+    // very stiff (rest angles agree to ~5e-5 rad, sinew's stop overshoots by
+    // ~5e-3 rad during the impact). An elbow flexion spring (k = 8 N m/rad, rest 0.6 rad past
     // the upper limit, applied in both simulators) swings the forearm into
     // the stop at ~3.5 rad/s and then holds it there with 4.8 N m, more than
     // the forearm's largest gravity moment about the elbow (m g d = 2.7 N m):

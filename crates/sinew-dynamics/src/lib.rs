@@ -21,6 +21,7 @@
 #![warn(missing_docs)]
 
 pub mod kinematics;
+pub mod linearize;
 
 use nalgebra::{DMatrix, DVector, DVectorView, Matrix3xX, Vector3};
 use sinew_model::Model;

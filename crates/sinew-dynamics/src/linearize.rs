@@ -1,0 +1,1 @@
+//! Linearized equations of motion about a configuration (modes).
