@@ -55,13 +55,14 @@ const ELBOW_EXTENSORS: [&str; 3] = ["TRIlong", "TRIlat", "TRImed"];
 fn loads_with_at_least_twelve_muscles() {
     let m = model();
     assert!(m.muscles.len() >= 12, "{} muscles", m.muscles.len());
-    for j in ["shoulder_flexion", "shoulder_abduction", "shoulder_rotation", "elbow", "radioulnar"] {
+    for j in ["trunk", "shoulder_flexion", "shoulder_abduction", "shoulder_rotation", "elbow", "radioulnar"] {
         let _ = coord(&m, j);
     }
-    // joint coordinates first, in URDF order
-    assert_eq!(coord(&m, "shoulder_flexion"), 0);
-    assert_eq!(coord(&m, "radioulnar"), 4);
-    // 5 joints + 2 flexible links × 4 elements × (2 bending planes × 2 + torsion + axial) at most;
+    // joint coordinates first, in URDF order (trunk: the thorax's vertical slide)
+    assert_eq!(coord(&m, "trunk"), 0);
+    assert_eq!(coord(&m, "shoulder_flexion"), 1);
+    assert_eq!(coord(&m, "radioulnar"), 5);
+    // 6 joints + 2 flexible links × 4 elements × (2 bending planes × 2 + torsion + axial) at most;
     // only check the joint part here, the flex layout belongs to the loader's tests.
     assert!(m.n_coords > 5);
 }

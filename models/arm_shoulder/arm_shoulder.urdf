@@ -4,8 +4,12 @@
   (flexible humerus and forearm, passive elbow moment, 12 muscles). Sources and
   sureness of every number: README.md beside this file.
 
-  World = thorax (root, fixed): z up, x forward (anterior), y left; the right
-  arm is at y < 0. Gravity -z (in the YAML).
+  World = `world` (root, fixed): z up, x forward (anterior), y left; the right
+  arm is at y < 0. Gravity -z (in the YAML). The thorax hangs from the world by
+  a vertical prismatic joint `trunk` (q = 0: thorax frame = world frame, + up):
+  scenarios that keep the trunk still drive it at rest (drives: trunk); a fall
+  onto the outstretched hand leaves it free, the thorax then carrying the
+  effective body mass that loads the arm.
   OpenSim frames (arm26, Holzbaur 2005: x anterior, y up, z right) map to ours by
   a +90 deg rotation about x:  (x, y, z)_osim -> (x, -z, y)_sinew.
   Hence arm26 inertias (Ixx, Iyy, Izz) become (ixx, izz, iyy) here.
@@ -23,7 +27,27 @@
 -->
 <robot name="arm_shoulder">
   <!-- Root, fixed to the world: no inertial needed (not used by the dynamics). -->
-  <link name="thorax"/>
+  <link name="world"/>
+
+  <!-- Thorax: MODELLING CHOICE, the effective mass of the body that loads one arm in a
+       fall onto the outstretched hand, 10 kg (uncertain, of the order of 15 % of body
+       mass; only used when the trunk joint is free), as a 0.3 x 0.2 x 0.5 m box. -->
+  <link name="thorax">
+    <inertial>
+      <origin xyz="0 0.17 -0.15" rpy="0 0 0"/>
+      <mass value="10.0"/>
+      <inertia ixx="0.241667" iyy="0.283333" izz="0.108333" ixy="0" ixz="0" iyz="0"/>
+    </inertial>
+  </link>
+
+  <joint name="trunk" type="prismatic">
+    <!-- m; vertical translation of the thorax, + up. Range: a fall of up to 1 m. -->
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <parent link="world"/>
+    <child link="thorax"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1.0" upper="0.5" effort="1000" velocity="10"/>
+  </joint>
 
   <!-- MODELLING CHOICE: light intermediate links of the 3-DOF shoulder, 0.01 kg and
        1e-5 kg m^2, so the mass matrix stays positive definite (also at the Euler

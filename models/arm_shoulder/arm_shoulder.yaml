@@ -42,6 +42,10 @@ flexible_links:
     elements: 4
     damping: 118.0                # N s/m², MODELLING CHOICE: γ = 2ζρω, ζ = 5 % of the clamped-free first bending
                                   #   mode without the distal load, ω = 3.516√(EI/ρL⁴) = 183 rad/s (29 Hz)
+    stiffness_damping: 2.0e-4     # s, MODELLING CHOICE: Rayleigh (stiffness-proportional) bending damping β,
+                                  #   ζ_k = β ω_k / 2: +1.8 % at the first mode, overdamped element modes
+                                  #   (> 10⁴ rad/s) that are numerical, not physiological; without it the
+                                  #   via-point muscle loads ring those modes and the integrator needs ~6× more steps
     yield_strain: 0.008           # -, cortical bone tensile yield 0.7–0.8 % (bone, uncertain)
 
   - link: forearm                 # radius + ulna as one beam, clamped at the radial head; hand split off
@@ -67,6 +71,7 @@ flexible_links:
     surface_distance: 0.00675     # m, half a 13.5 mm bone (as models/forearm; uncertain)
     elements: 4
     damping: 104.0                # N s/m², MODELLING CHOICE: 5 % of the clamped-free first mode, 209 rad/s (33 Hz)
+    stiffness_damping: 2.0e-4     # s, MODELLING CHOICE: as the humerus (+2.1 % at the first mode)
     yield_strain: 0.008           # - (bone, uncertain)
 
 passive_joint_moments:

@@ -20,6 +20,7 @@
 
 #![warn(missing_docs)]
 
+pub mod contact;
 pub mod kinematics;
 pub mod linearize;
 
@@ -46,6 +47,9 @@ pub enum DynamicsError {
     /// The assembled mass matrix is not positive definite (a massless chain?).
     #[error("mass matrix is not positive definite")]
     SingularMassMatrix,
+    /// Contact detection failed (a non-finite pose).
+    #[error("contact detection: {0}")]
+    Contact(String),
     /// A muscle's state left its domain.
     #[error("muscle `{name}`: {source}")]
     Muscle {
@@ -108,6 +112,9 @@ pub struct Workspace {
     /// Generalized force the prescribed motion needs, per driven coordinate
     /// (same order as `Inputs::prescribed`) [N m or N].
     pub drive_force: Vec<f64>,
+    // ---- computed by fwd_contact
+    /// Active contacts.
+    pub contacts: Vec<contact::ContactRecord>,
     // ---- computed by fwd_assemble
     /// Mass matrix `M(q)`.
     pub mass: DMatrix<f64>,
@@ -147,7 +154,7 @@ impl BeamConsts {
         for p in 0..l.bending_planes {
             let o = l.bending_offset(p);
             stiffness.view_mut((o, o), (nb, nb)).copy_from(&(&k0 * l.ei_plane(p)));
-            damping.view_mut((o, o), (nb, nb)).copy_from(&(&m0 * l.damping));
+            damping.view_mut((o, o), (nb, nb)).copy_from(&(&m0 * l.damping + &k0 * (l.stiffness_damping * l.ei_plane(p))));
         }
         let kl = l.beam.linear_unit_stiffness();
         let n = l.beam.n_linear_dof();
@@ -192,6 +199,8 @@ pub struct Dynamics<'m> {
     anchor_deps: Vec<Vec<usize>>,
     /// Per muscle: the anchors of its path points (empty for polynomial paths).
     muscle_anchors: Vec<Vec<usize>>,
+    /// Contact shapes and environment, if any.
+    contact: Option<contact::ContactSet>,
     /// Scratch and last results.
     pub ws: Workspace,
 }
@@ -213,6 +222,8 @@ pub struct Energy {
     pub fiber: f64,
     /// Elastic energy stored in the joint-limit stops.
     pub joint_limits: f64,
+    /// Elastic energy stored in the contacts, `Σ k δ^{n+1}/(n+1)`.
+    pub contact: f64,
     /// Kinetic energy of the muscle masses, `½ M_m ẋ²`.
     pub muscle_kinetic: f64,
 }
@@ -227,6 +238,7 @@ impl Energy {
             + self.tendon
             + self.fiber
             + self.joint_limits
+            + self.contact
             + self.muscle_kinetic
     }
 }
@@ -261,6 +273,7 @@ impl<'m> Dynamics<'m> {
             anchor_frames: vec![FrameKin::world(n); anchors.len()],
             gen_force: DVector::zeros(n),
             drive_force: Vec::new(),
+            contacts: Vec::new(),
             mass: DMatrix::zeros(n, n),
             forcing: DVector::zeros(n),
             udot: DVector::zeros(n),
@@ -271,7 +284,64 @@ impl<'m> Dynamics<'m> {
             scratch: FrameKin::world(n),
             ybuf: vec![0.0; model.n_states()],
         };
-        Dynamics { model, kc: KinConsts::new(model), beams, deps, anchors, anchor_deps, muscle_anchors, ws }
+        Dynamics { model, kc: KinConsts::new(model), beams, deps, anchors, anchor_deps, muscle_anchors, contact: None, ws }
+    }
+
+    /// [`Dynamics::new`] with a static environment the links' collision shapes
+    /// touch (stage 3, [`contact`]).
+    pub fn with_environment(model: &'m Model, env: Vec<sinew_contact::EnvObject>) -> Result<Self, contact::ContactSetupError> {
+        let mut d = Dynamics::new(model);
+        let set = contact::build(model, &d.deps, &mut d.anchors, env)?;
+        d.anchor_deps = d.anchors.iter().map(|a| anchor_dependencies(model, &d.deps, a)).collect();
+        d.ws.anchor_frames = vec![FrameKin::world(model.n_coords); d.anchors.len()];
+        d.contact = Some(set);
+        Ok(d)
+    }
+
+    /// The contact shapes and environment, if any.
+    pub fn contact_set(&self) -> Option<&contact::ContactSet> {
+        self.contact.as_ref()
+    }
+
+    /// Stage 3, `frames ⇒ contact forces`: pose every collision shape, find
+    /// the penetrating pairs, and add each contact force `F` at its point `p`
+    /// to the generalized forces, `Q_r += V_p,r · F`.
+    pub fn fwd_contact(&mut self) -> Result<(), DynamicsError> {
+        let Some(mut set) = self.contact.take() else {
+            self.ws.contacts.clear();
+            return Ok(());
+        };
+        for (i, &a) in set.anchor.iter().enumerate() {
+            let f = self.anchor_frame(a);
+            set.poses[i] = contact::pose(&f.pos, &f.rot, &self.anchors[a].offset, &set.rot[i]);
+        }
+        let mut points = std::mem::take(&mut set.points);
+        let found = set.world.detect(&set.poses, &mut points).map_err(|e| DynamicsError::Contact(e.to_string()));
+        let mut gf = std::mem::replace(&mut self.ws.gen_force, DVector::zeros(0));
+        self.ws.contacts.clear();
+        if found.is_ok() {
+            for c in &points {
+                let a = set.anchor[c.shape];
+                let fr = self.anchor_frame(a);
+                let v = fr.vel + fr.omega.cross(&(c.point - fr.pos));
+                let Some(params) = set.world.params(c.object) else { continue };
+                let cf = sinew_contact::contact_force(params, c.depth, &v, &c.normal);
+                apply_point_force(fr, &self.anchor_deps[a], &c.point, &cf.total, gf.as_mut_slice());
+                self.ws.contacts.push(contact::ContactRecord {
+                    shape: c.shape,
+                    object: c.object,
+                    point: c.point,
+                    normal: c.normal,
+                    depth: c.depth,
+                    normal_force: cf.normal,
+                    force: cf.total,
+                });
+            }
+        }
+        self.ws.gen_force = gf;
+        set.points = points;
+        self.contact = Some(set);
+        found
     }
 
     /// The model.
@@ -321,6 +391,7 @@ impl<'m> Dynamics<'m> {
         let (q, u, ms) = self.split(y);
         self.fwd_kinematics(q, u);
         self.fwd_actuation(q, u, ms, inputs)?;
+        self.fwd_contact()?;
         self.fwd_assemble(q, u);
         self.fwd_acceleration(inputs.prescribed)
     }
@@ -583,6 +654,7 @@ impl<'m> Dynamics<'m> {
         let (q, u, ms) = self.split(y);
         self.fwd_kinematics(q, u);
         self.fwd_actuation(q, u, ms, inputs)?;
+        self.fwd_contact()?;
         self.fwd_assemble(q, u);
         Ok((self.ws.mass.clone(), self.ws.forcing.clone()))
     }
@@ -684,6 +756,12 @@ impl<'m> Dynamics<'m> {
                 prev = next;
             }
         }
+        if let Some(set) = &self.contact {
+            for c in &self.ws.contacts {
+                let body = self.anchors[set.anchor[c.shape]].body;
+                load(&mut out, &ancestors(body), c.point, -c.force, Vector3::zeros());
+            }
+        }
         out
     }
 
@@ -732,6 +810,9 @@ impl<'m> Dynamics<'m> {
                     e.joint_limits += law.stiffness * d.powf(law.exponent + 1.0) / (law.exponent + 1.0);
                 }
             }
+        }
+        if let Some(set) = &self.contact {
+            e.contact = self.ws.contacts.iter().map(|c| set.potential(c)).sum();
         }
         for (i, mu) in m.muscles.iter().enumerate() {
             let state = [ms[3 * i], ms[3 * i + 1], ms[3 * i + 2]];

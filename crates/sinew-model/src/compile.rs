@@ -198,6 +198,7 @@ pub(crate) fn compile(spec: &ModelSpec, y: &Ctx<'_>, urdf_text: &str, urdf_file:
         let n = usize::try_from(f.elements).unwrap_or(usize::MAX);
         let beam = HermiteBeam::new(length, n).map_err(|source| ModelError::Beam { at: y.at(&ep), field: ep.to_string(), source })?;
         y.non_negative(&p.key("damping"), f.damping, "N s/m²")?;
+        y.non_negative(&p.key("stiffness_damping"), f.stiffness_damping, "s")?;
         if let Some(ys) = f.yield_strain {
             y.positive(&p.key("yield_strain"), ys, "-")?;
         }
@@ -402,6 +403,7 @@ pub(crate) fn compile(spec: &ModelSpec, y: &Ctx<'_>, urdf_text: &str, urdf_file:
             mass_per_length: f.rho,
             surface_distance: s.surface_distance,
             damping: s.damping,
+            stiffness_damping: s.stiffness_damping,
             yield_strain: s.yield_strain,
             coord_offset: offset,
             bending_planes: f.planes,

@@ -235,6 +235,8 @@ pub struct FlexibleLink {
     pub surface_distance: f64,
     /// Distributed viscous damping γ [N s/m²]: force per length −γ ∂u/∂t.
     pub damping: f64,
+    /// Stiffness-proportional bending damping β [s]: `C += β K` per bending plane.
+    pub stiffness_damping: f64,
     /// Yield strain of the bone, if given (dimensionless).
     pub yield_strain: Option<f64>,
     /// Index of this link's first flex coordinate in `q`.

@@ -129,9 +129,14 @@ pub struct FlexibleLinkSpec {
     /// Number of Hermite elements. Default 1.
     #[serde(default = "default_elements")]
     pub elements: i64,
-    /// Distributed viscous damping γ [N s/m²]. Default 0.
+    /// Distributed viscous damping γ [N s/m²] (mass-proportional: `C = γ ∫NNᵀ`). Default 0.
     #[serde(default)]
     pub damping: f64,
+    /// Stiffness-proportional bending damping β [s] (`C += β K`, Rayleigh
+    /// damping; the damping ratio of mode k is `β ω_k / 2`, so it damps the
+    /// high element modes most). Default 0.
+    #[serde(default)]
+    pub stiffness_damping: f64,
     /// Yield strain (dimensionless). Optional.
     #[serde(default)]
     pub yield_strain: Option<f64>,

@@ -83,7 +83,26 @@ pub struct Scenario {
     /// `initial_state.joints`, if any, is overridden: for t ≥ 0 the joint is
     /// at θ(t) with speed θ̇(t).
     pub drives: Vec<Drive>,
+    /// Static environment objects the links' collision shapes touch
+    /// (`environment`; see `docs/contact.md`). Empty: no contact.
+    pub environment: Vec<sinew_contact::EnvObject>,
+    /// Loads carried by rigid links (a held object), added to the link's mass
+    /// properties before the run.
+    pub payloads: Vec<Payload>,
     locator: Locator,
+}
+
+/// A rigid load fixed to a link (e.g. a dumbbell in the hand).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Payload {
+    /// URDF link name (a rigid link).
+    pub body: String,
+    /// Mass [kg], > 0.
+    pub mass: f64,
+    /// Centre of mass in the link frame [m].
+    pub com: [f64; 3],
+    /// Isotropic inertia about its own centre of mass [kg m²], ≥ 0.
+    pub inertia: f64,
 }
 
 /// The state at t = 0.
@@ -674,6 +693,34 @@ impl Checker {
             drives.push(Drive { joint, motion });
         }
 
+        let env_spec = raw.environment.unwrap_or_default();
+        let environment = env_spec.compile().map_err(|e| match e {
+            sinew_contact::ContactError::Invalid { context, field, expected, found } => {
+                let i = env_spec.0.iter().position(|o| context.contains(&format!("{:?}", o.name)));
+                let path = match i {
+                    Some(i) => format!("environment[{i}].{field}"),
+                    None => format!("environment.{field}"),
+                };
+                self.invalid(&path, expected, format!("{found} ({context})"))
+            }
+            other => self.invalid("environment", "a valid environment", other.to_string()),
+        })?;
+
+        let mut payloads = Vec::new();
+        for (i, p) in raw.payloads.unwrap_or_default().into_iter().enumerate() {
+            let base = format!("payloads[{i}]");
+            if !(p.mass.is_finite() && p.mass > 0.0) {
+                return Err(self.invalid(&format!("{base}.mass"), "a finite mass > 0 [kg]", p.mass.to_string()));
+            }
+            for (k, &c) in p.com.iter().enumerate() {
+                self.finite(&format!("{base}.com[{k}]"), c)?;
+            }
+            if !(p.inertia.is_finite() && p.inertia >= 0.0) {
+                return Err(self.invalid(&format!("{base}.inertia"), "a finite inertia >= 0 [kg m²]", p.inertia.to_string()));
+            }
+            payloads.push(Payload { body: p.body, mass: p.mass, com: p.com, inertia: p.inertia });
+        }
+
         let name = self
             .file
             .file_stem()
@@ -695,6 +742,8 @@ impl Checker {
             gravity,
             extra_joint_torques,
             drives,
+            environment,
+            payloads,
             locator: self.locator,
         })
     }

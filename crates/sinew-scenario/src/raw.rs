@@ -73,6 +73,10 @@ pub(crate) struct RawScenario {
     #[serde(default)]
     pub extra_joint_torques: Option<NamedMap<f64>>,
     #[serde(default)]
+    pub environment: Option<sinew_contact::EnvironmentSpec>,
+    #[serde(default)]
+    pub payloads: Option<Vec<RawPayload>>,
+    #[serde(default)]
     pub drives: Option<NamedMap<RawDrive>>,
 }
 
@@ -375,4 +379,15 @@ impl<'de> Deserialize<'de> for RawDrive {
         }
         d.deserialize_map(V)
     }
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a payload mapping (body, mass, com, inertia)")]
+pub(crate) struct RawPayload {
+    pub body: String,
+    pub mass: f64,
+    #[serde(default)]
+    pub com: [f64; 3],
+    #[serde(default)]
+    pub inertia: f64,
 }

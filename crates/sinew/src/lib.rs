@@ -6,6 +6,8 @@
 
 pub mod bench;
 pub mod check;
+pub mod draw;
+pub mod events;
 pub mod figures;
 pub mod files;
 pub mod live;

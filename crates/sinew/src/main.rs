@@ -43,6 +43,18 @@ enum Command {
         /// Model YAML file.
         model: PathBuf,
     },
+    /// Draw a model at a configuration (front and side views, PNG).
+    Draw {
+        /// Model YAML file.
+        model: PathBuf,
+        /// Coordinates to set, JOINT=VALUE [rad, or m for prismatic joints]; flex
+        /// coordinates by output name (e.g. forearm.flex1 [m]). Default: all 0.
+        #[arg(long = "q", value_name = "JOINT=VALUE", num_args = 1.., value_delimiter = ',')]
+        q: Vec<String>,
+        /// Output PNG (default: `<model file stem>.png` in the current directory).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Speed (real-time factor) and accuracy (joint error vs a rtol 1e-10 reference) of scenario runs.
     Bench {
         /// Scenario YAML files.
@@ -61,10 +73,16 @@ enum Command {
         #[arg(long)]
         json: Option<PathBuf>,
     },
-    /// Natural frequencies (Hz) of the flexible links with the joints locked, tip bodies included.
+    /// Natural frequencies, damping ratios and mode shapes of the linearized system (docs/modes.md).
     Modes {
         /// Model YAML file.
         model: PathBuf,
+        /// Linearize about this scenario's initial state (t = 0) instead of the model's default configuration.
+        #[arg(long)]
+        scenario: Option<PathBuf>,
+        /// Joints free (the whole limb) instead of locked (the bones' elastic modes).
+        #[arg(long)]
+        free: bool,
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
@@ -120,7 +138,13 @@ fn main() -> ExitCode {
             })
         }
         Command::Check { model } => sinew::check::check_model(&model).map(|text| say(&text)),
-        Command::Modes { model, json } => sinew::modes::modes_report(&model, json).map(|text| say(&text)),
+        Command::Draw { model, q, out } => {
+            let out = out.unwrap_or_else(|| sinew::draw::default_out(&model));
+            sinew::draw::draw_model(&model, &q, &out).map(|text| say(&text))
+        }
+        Command::Modes { model, scenario, free, json } => {
+            sinew::modes::modes_command(&model, scenario.as_deref(), free, json).map(|text| say(&text))
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -40,7 +40,14 @@ fn speed_name(coord: &str) -> String {
 }
 
 /// The header of `timeseries.csv`.
-pub fn timeseries_header(model: &Model) -> Vec<String> {
+///
+/// `contact_shapes` names the collision shapes of a run with an environment
+/// (empty otherwise): each gets a `contact.<shape>.normal_force` column.
+/// `energy.joint_limits` is present when the model enforces joint limits,
+/// `energy.contact` when there are contact shapes.
+/// `driven` names the joints a scenario drives: each gets a
+/// `<joint>.drive_force` column (the generalized force the prescribed motion needs).
+pub fn timeseries_header(model: &Model, contact_shapes: &[String], driven: &[String]) -> Vec<String> {
     let mut h = vec!["time".to_string()];
     let states = state_names(model);
     h.extend_from_slice(&states[..2 * model.n_coords]);
@@ -67,10 +74,28 @@ pub fn timeseries_header(model: &Model) -> Vec<String> {
             h.push(format!("{name}.{q}"));
         }
     }
-    for e in ENERGY_NAMES {
+    for e in energy_names(model, !contact_shapes.is_empty()) {
         h.push(format!("energy.{e}"));
     }
+    for c in contact_shapes {
+        h.push(format!("contact.{c}.normal_force"));
+    }
+    for j in driven {
+        h.push(format!("{j}.drive_force"));
+    }
     h
+}
+
+fn energy_names(model: &Model, contact: bool) -> Vec<&'static str> {
+    let mut v = ENERGY_NAMES[..7].to_vec();
+    if model.joint_limits.is_some() {
+        v.push("joint_limits");
+    }
+    if contact {
+        v.push("contact");
+    }
+    v.push("total");
+    v
 }
 
 /// Joint reaction load components (world frame, parent on child, about the joint origin).
@@ -78,8 +103,16 @@ const REACTION_NAMES: [&str; 6] = ["reaction_fx", "reaction_fy", "reaction_fz", 
 
 const ENERGY_NAMES: [&str; 8] = ["kinetic", "gravity", "bone_strain", "passive_joint", "tendon", "fiber", "muscle_kinetic", "total"];
 
-fn energy_values(e: &Energy) -> [f64; 8] {
-    [e.kinetic, e.gravity, e.bone_strain, e.passive_joint, e.tendon, e.fiber, e.muscle_kinetic, e.total()]
+fn energy_values(model: &Model, contact: bool, e: &Energy) -> Vec<f64> {
+    let mut v = vec![e.kinetic, e.gravity, e.bone_strain, e.passive_joint, e.tendon, e.fiber, e.muscle_kinetic];
+    if model.joint_limits.is_some() {
+        v.push(e.joint_limits);
+    }
+    if contact {
+        v.push(e.contact);
+    }
+    v.push(e.total());
+    v
 }
 
 /// Peak surface strain of a flexible link at one instant.
@@ -138,7 +171,16 @@ pub fn timeseries_row(
             s.max_strain * l.youngs_modulus,
         ]);
     }
-    row.extend_from_slice(&energy_values(energy));
+    let shapes = dynamics.contact_set().map_or(0, |c| c.shape_names.len());
+    row.extend_from_slice(&energy_values(model, shapes > 0, energy));
+    if shapes > 0 {
+        let start = row.len();
+        row.resize(start + shapes, 0.0);
+        for c in &ws.contacts {
+            row[start + c.shape] += c.normal_force;
+        }
+    }
+    row.extend_from_slice(&ws.drive_force);
 }
 
 /// Peak surface strain of each flexible link at `y`.
@@ -193,9 +235,9 @@ pub fn column_unit(name: &str) -> &'static str {
     match last {
         "q" => "rad",
         "s" => "rad/s",
-        "torque" | "reaction_mx" | "reaction_my" | "reaction_mz" => "N m",
+        "torque" | "drive_force" | "reaction_mx" | "reaction_my" | "reaction_mz" => "N m",
         "reaction_fx" | "reaction_fy" | "reaction_fz" => "N",
-        "tendon_force" => "N",
+        "tendon_force" | "normal_force" => "N",
         "fiber_length" | "tip_deflection" | "max_strain_x" => "m",
         "fiber_velocity" => "m/s",
         "pennation" | "tip_slope" => "rad",

@@ -112,6 +112,9 @@ pub struct Summary {
     pub peak_strain: Vec<LinkPeak>,
     /// Peak tendon strain per muscle (over output samples).
     pub peak_tendon_strain: Vec<TendonPeak>,
+    /// Contact episodes (runs with an environment only; also in `contacts.csv`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub contacts: Vec<crate::events::ContactEvent>,
     /// Integrator settings and statistics.
     pub integrator: IntegratorReport,
     /// Wall-clock time of the integration (output writing included) [s].
@@ -137,7 +140,7 @@ impl RunReport {
     pub fn describe(&self) -> String {
         let s = &self.summary;
         let mut t = format!(
-            "{}: simulated {:.3} s in {:.3} s wall ({:.0}x real time), {} steps ({} rejected), {} rhs evaluations\n",
+            "{}: simulated {:.3} s in {:.3} s wall ({:.3}x real time), {} steps ({} rejected), {} rhs evaluations\n",
             s.status,
             s.end_time,
             s.wall_time,
@@ -258,7 +261,29 @@ pub fn load(path: &Path) -> anyhow::Result<(Scenario, Model)> {
     if let Some(g) = scenario.gravity {
         model.gravity = nalgebra::Vector3::from(g);
     }
+    for (i, p) in scenario.payloads.iter().enumerate() {
+        let field = format!("payloads[{i}].body");
+        let line = scenario.locate(&field).map(|l| format!(":{l}")).unwrap_or_default();
+        let Some(b) = model.body_id(&p.body).filter(|&b| model.bodies[b].parent_joint.is_some() && model.bodies[b].flexible.is_none()) else {
+            let rigid: Vec<_> = model.bodies.iter().filter(|b| b.parent_joint.is_some() && b.flexible.is_none()).map(|b| b.name.as_str()).collect();
+            anyhow::bail!("{}{line}: {field}: expected the name of a moving rigid link (one of: {}), found `{}`", path.display(), rigid.join(", "), p.body);
+        };
+        add_payload(&mut model.bodies[b], p);
+    }
     Ok((scenario, model))
+}
+
+/// Combine a payload with a body's mass properties: total mass, mass-weighted
+/// centre of mass, inertias moved to the new centre by the parallel-axis theorem.
+fn add_payload(body: &mut sinew_model::Body, p: &sinew_scenario::Payload) {
+    use nalgebra::{Matrix3, Vector3};
+    let cp = Vector3::from(p.com);
+    let m = body.mass + p.mass;
+    let c = (body.com * body.mass + cp * p.mass) / m;
+    let shift = |mass: f64, d: Vector3<f64>| mass * (Matrix3::identity() * d.norm_squared() - d * d.transpose());
+    body.inertia = body.inertia + shift(body.mass, body.com - c) + Matrix3::identity() * p.inertia + shift(p.mass, cp - c);
+    body.mass = m;
+    body.com = c;
 }
 
 fn bind(path: &Path, scenario: &Scenario, model: &Model) -> anyhow::Result<(Drive, Vec<f64>)> {
@@ -352,10 +377,23 @@ pub fn run_with_sink(
 ) -> anyhow::Result<RunReport> {
     let (drive, y0) = bind(path, scenario, model)?;
     let out = &options.out_dir;
-    let layout = crate::sample::layout_of(model, scenario.strain_stations);
+    let new_dynamics = || -> anyhow::Result<Dynamics<'_>> {
+        if scenario.environment.is_empty() {
+            Ok(Dynamics::new(model))
+        } else {
+            Dynamics::with_environment(model, scenario.environment.clone())
+                .with_context(|| format!("{}: environment: the contact world could not be built", path.display()))
+        }
+    };
+    let probe = new_dynamics()?;
+    let shape_names = probe.contact_set().map(|c| c.shape_names.clone()).unwrap_or_default();
+    let object_names = probe.contact_set().map(|c| c.object_names.clone()).unwrap_or_default();
+    let driven: Vec<String> = scenario.drives.iter().map(|d| d.joint.clone()).collect();
+    let layout = crate::sample::layout_of(model, scenario.strain_stations, &shape_names, &driven);
     let mut files = FileSink::create(out, &layout)?;
     let mut data = RunData::new(layout.clone());
-    let mut builder = SampleBuilder::new(model, &layout);
+    let mut builder = SampleBuilder::new(model, &layout, probe);
+    let mut events = crate::events::ContactEvents::new(shape_names.clone(), object_names, model);
 
     let names = output::state_names(model);
     let settings = &scenario.integrator;
@@ -426,6 +464,7 @@ pub fn run_with_sink(
         drive.apply_to(t, model.n_coords, &mut yo);
         let y = &yo[..];
         builder.build(t, y, &exc, &drive.joint_torques, &prescribed)?;
+        events.observe(t, &builder.probe.ws.contacts);
         files.row(&builder.row)?;
         data.push_row(&builder.row);
         if is_profile[k] {
@@ -451,7 +490,7 @@ pub fn run_with_sink(
     let progress = progress_bar(options.progress, scenario.duration);
     let start = Instant::now();
     emit(0, 0.0, &y0)?;
-    let mut system = System { dynamics: Dynamics::new(model), drive: &drive, exc: vec![0.0; model.muscles.len()], prescribed: Vec::new() };
+    let mut system = System { dynamics: new_dynamics()?, drive: &drive, exc: vec![0.0; model.muscles.len()], prescribed: Vec::new() };
     let mut stats = Stats::default();
     let mut y = y0.clone();
     let mut t0 = 0.0;
@@ -494,6 +533,7 @@ pub fn run_with_sink(
     let wall = start.elapsed().as_secs_f64();
 
     let end_time = data.t.last().copied().unwrap_or(0.0);
+    let contact_events = events.finish();
     let summary = Summary {
         status: if failure.is_some() { "failed".into() } else { "completed".into() },
         error: failure.as_ref().map(|f| f.to_string()),
@@ -505,6 +545,7 @@ pub fn run_with_sink(
         final_state: names.iter().cloned().zip(last_y.iter().copied()).collect(),
         peak_strain: data.link_peaks.clone(),
         peak_tendon_strain: data.tendon_peaks.clone(),
+        contacts: contact_events.clone(),
         integrator: IntegratorReport {
             method: method.name().to_string(),
             rtol: tol.rtol,
@@ -523,6 +564,11 @@ pub fn run_with_sink(
     std::fs::write(&summary_path, serde_json::to_string_pretty(&summary)? + "\n")
         .with_context(|| format!("writing {}", summary_path.display()))?;
     let mut written = vec![out.join("timeseries.csv"), out.join("strain_profiles.csv"), summary_path];
+    if !scenario.environment.is_empty() {
+        let p = out.join("contacts.csv");
+        crate::events::write_csv(&p, &contact_events)?;
+        written.push(p);
+    }
     if options.plots {
         written.extend(crate::figures::write_figures(out, &data)?);
     }

@@ -12,8 +12,8 @@ use sinew_model::Model;
 pub use sinew_live::{Layout, LinkInfo};
 
 /// The [`Layout`] of `model`'s samples with `n_stations` profile stations per link.
-pub fn layout_of(model: &Model, n_stations: usize) -> Layout {
-    let header = output::timeseries_header(model);
+pub fn layout_of(model: &Model, n_stations: usize, contact_shapes: &[String], driven: &[String]) -> Layout {
+    let header = output::timeseries_header(model, contact_shapes, driven);
     let units = header.iter().map(|h| output::column_unit(h).to_string()).collect();
     Layout {
         header,
@@ -40,7 +40,7 @@ use crate::output::{self, LinkStrain};
 /// workspace, so output never disturbs the integration).
 pub(crate) struct SampleBuilder<'a> {
     model: &'a Model,
-    probe: Dynamics<'a>,
+    pub(crate) probe: Dynamics<'a>,
     scratch: Vec<f64>,
     /// The row of the last sample.
     pub(crate) row: Vec<f64>,
@@ -49,10 +49,10 @@ pub(crate) struct SampleBuilder<'a> {
 }
 
 impl<'a> SampleBuilder<'a> {
-    pub(crate) fn new(model: &'a Model, layout: &Layout) -> Self {
+    pub(crate) fn new(model: &'a Model, layout: &Layout, probe: Dynamics<'a>) -> Self {
         SampleBuilder {
             model,
-            probe: Dynamics::new(model),
+            probe,
             scratch: vec![0.0; model.n_states()],
             row: Vec::with_capacity(layout.header.len()),
             profiles: layout.links.iter().map(|l| vec![0.0; l.stations.len()]).collect(),

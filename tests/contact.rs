@@ -1,0 +1,681 @@
+//! Contact in the coupled equations (issue 3 §4): the links' URDF
+//! `<collision>` shapes against a static environment, through
+//! `Dynamics::with_environment` and an adaptive integrator, checked against
+//! closed forms of the Hunt–Crossley / Hollars laws that owe nothing to the
+//! assembly code:
+//!
+//! 1. a sphere dropped on a plane comes to rest at `r − (m g/k)^{1/n}` and
+//!    stays there (20 s);
+//! 2. the measured exit/entry speed ratio is the restitution `e` set at the
+//!    environment's `impact_speed`, and at twice the speed it is the lower
+//!    `restitution_for_dissipation(c, 2v, n)` (weightless impacts); dropped
+//!    under gravity it matches an independent 1-D integration with weight,
+//!    which is lower than the set e by O(g X/v²) — large for soft contacts;
+//!    a rotating arm, whose penetration rate is all `ω × (p − o)`, rebounds
+//!    with the set e too;
+//! 3. a block on a slope (plane rotated by the object pose's pitch): below
+//!    the friction angle it creeps at the root of `μ(v) = tan θ` (< v_t),
+//!    above it accelerates at `g (sin θ − μ_d cos θ)`;
+//! 4. a flexible link (2 elements) swinging its tip sphere onto a plane:
+//!    deflection and strain jump at the impact, and with elastic contact
+//!    (c = 0, μ = 0, no beam damping) `energy.total` — including
+//!    `Energy.contact = Σ k δ^{n+1}/(n+1)` — is conserved through it; the
+//!    sphere on a tip child link, on the beam at station L, and against a
+//!    box top give the same motion;
+//! 5. the `sinew` runner: `contacts.csv` and `summary.json` `contacts` hold
+//!    one episode for a single bounce with the peak force of the law at the
+//!    deepest sample.
+//!
+//! Run with `--nocapture` to see the measured numbers.
+
+use std::path::Path;
+
+use nalgebra::Vector3;
+use sinew_contact::{ContactParams, ContactSpec, EnvObject, Shape, pose_from_xyz_rpy};
+use sinew_dynamics::contact::ContactRecord;
+use sinew_dynamics::{Dynamics, Energy, Inputs};
+use sinew_integrate::{Method, OdeSystem, RhsError, SolverOptions, Tolerances};
+use sinew_model::Model;
+
+const G: f64 = 9.81;
+
+// ---------------------------------------------------------------- harness
+
+struct Sys<'m> {
+    d: Dynamics<'m>,
+}
+
+impl OdeSystem for Sys<'_> {
+    fn dim(&self) -> usize {
+        self.d.model().n_states()
+    }
+    fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), RhsError> {
+        self.d.derivatives(y, Inputs::default(), dy).map_err(|e| RhsError::new(e.to_string()))
+    }
+}
+
+/// One output sample, re-evaluated by a separate probe `Dynamics` (so the
+/// output never disturbs the integration).
+#[derive(Debug, Clone)]
+struct Sample {
+    t: f64,
+    y: Vec<f64>,
+    udot: Vec<f64>,
+    contacts: Vec<ContactRecord>,
+    energy: Energy,
+}
+
+/// Integrate from `y0` and sample at `times` (BDF; `max_step` keeps the step
+/// from growing through a whole contact in ballistic flight, where BDF's error
+/// estimate of a parabola is zero).
+fn simulate(model: &Model, env: &[EnvObject], y0: &[f64], times: &[f64], rtol: f64, atol: f64, max_step: f64) -> Vec<Sample> {
+    let mut sys = Sys { d: Dynamics::with_environment(model, env.to_vec()).expect("contact world") };
+    let mut probe = Dynamics::with_environment(model, env.to_vec()).expect("contact world");
+    let mut dy = vec![0.0; model.n_states()];
+    let mut out = Vec::with_capacity(times.len());
+    let tol = Tolerances { rtol, atol, max_step: Some(max_step), initial_step: Some(1e-6) };
+    let opts = SolverOptions::default();
+    sinew_integrate::integrate_with_options(&mut sys, Method::Bdf, &tol, &opts, 0.0, y0, times, |t, y| -> Result<(), String> {
+        probe.derivatives(y, Inputs::default(), &mut dy).map_err(|e| e.to_string())?;
+        let energy = probe.energy_after_evaluation(y).map_err(|e| e.to_string())?;
+        out.push(Sample { t, y: y.to_vec(), udot: probe.ws.udot.as_slice().to_vec(), contacts: probe.ws.contacts.clone(), energy });
+        Ok(())
+    })
+    .expect("integrates");
+    out
+}
+
+fn grid(t_end: f64, dt: f64) -> Vec<f64> {
+    let n = (t_end / dt).round() as usize;
+    (0..=n).map(|k| k as f64 * dt).collect()
+}
+
+fn plane(name: &str, xyz: [f64; 3], rpy: [f64; 3], params: ContactParams) -> EnvObject {
+    EnvObject { name: name.into(), pose: pose_from_xyz_rpy(xyz, rpy), shape: Shape::Plane, params }
+}
+
+/// Contact material through the scenario spec (restitution at an impact speed).
+fn material(k: f64, n: f64, e: f64, v_ref: f64, mu_s: f64, mu_d: f64, v_t: f64) -> ContactParams {
+    ContactSpec {
+        stiffness: Some(k),
+        exponent: Some(n),
+        restitution: Some(e),
+        impact_speed: Some(v_ref),
+        dissipation: None,
+        static_friction: Some(mu_s),
+        dynamic_friction: Some(mu_d),
+        transition_velocity: Some(v_t),
+    }
+    .compile("test material")
+    .expect("valid material")
+}
+
+fn load(yaml: &str, urdf: &str) -> Model {
+    sinew_model::load_from_strs(yaml, Path::new("contact_test.yaml"), urdf, Path::new("contact_test.urdf"))
+        .unwrap_or_else(|e| panic!("model: {e}\n{yaml}\n{urdf}"))
+}
+
+fn inertial(m: f64, i: f64) -> String {
+    format!(r#"<inertial><mass value="{m}"/><inertia ixx="{i}" iyy="{i}" izz="{i}" ixy="0" ixz="0" iyz="0"/></inertial>"#)
+}
+
+/// A ball of mass `m` and radius `r` on three prismatic joints x → y → z
+/// (the two carriers weigh `m_c` each and move horizontally only, so the
+/// plane carries the ball's weight alone).
+fn ball_xyz(m: f64, r: f64, m_c: f64, gravity: f64) -> Model {
+    let urdf = format!(
+        r#"<?xml version="1.0"?>
+<robot name="ball_xyz">
+  <link name="ground"/>
+  <link name="cx">{cx}</link>
+  <link name="cy">{cx}</link>
+  <link name="ball">{ball}<collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="{r}"/></geometry></collision></link>
+  <joint name="x" type="prismatic"><parent link="ground"/><child link="cx"/><origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="1 0 0"/><limit lower="-10" upper="10" effort="1" velocity="1"/></joint>
+  <joint name="y" type="prismatic"><parent link="cx"/><child link="cy"/><origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-10" upper="10" effort="1" velocity="1"/></joint>
+  <joint name="z" type="prismatic"><parent link="cy"/><child link="ball"/><origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/><limit lower="-10" upper="10" effort="1" velocity="1"/></joint>
+</robot>
+"#,
+        cx = inertial(m_c, 1e-4),
+        ball = inertial(m, 0.4 * m * r * r),
+    );
+    let yaml = format!("name: ball_xyz\nurdf: ball_xyz.urdf\ngravity: [0.0, 0.0, {}]\njoint_limits: {{ enforce: false }}\n", -gravity);
+    load(&yaml, &urdf)
+}
+
+/// The state `[q, u]` of a model without muscles.
+fn state(q: &[f64], u: &[f64]) -> Vec<f64> {
+    let mut y = q.to_vec();
+    y.extend_from_slice(u);
+    y
+}
+
+// ---------------------------------------------------------------- 1. rest height
+
+/// A ball dropped (with some horizontal speed, which friction takes out)
+/// settles at `z = r − δ_s`, `δ_s = (m g/k)^{1/n}`: the static equilibrium
+/// `k δ^n = m g` of the Hunt–Crossley law. Two (m, k, n, e) sets.
+#[test]
+fn dropped_sphere_rests_at_static_depth_and_does_not_sink() {
+    for &(m, k, n, e) in &[(2.0, 2.0e5, 1.5, 0.5), (5.0, 1.0e6, 1.0, 0.3)] {
+        let r = 0.05;
+        let model = ball_xyz(m, r, 0.1, G);
+        let floor = plane("floor", [0.0; 3], [0.0; 3], material(k, n, e, 1.0, 0.8, 0.6, 0.01));
+        let y0 = state(&[0.0, 0.0, r + 0.03], &[0.05, -0.03, 0.0]);
+        let times = grid(20.0, 0.01);
+        let s = simulate(&model, &[floor], &y0, &times, 1e-10, 1e-13, 1e-2);
+        let delta = (m * G / k).powf(1.0 / n);
+        let z_rest = r - delta;
+        let at = |t: f64| s.iter().find(|x| (x.t - t).abs() < 1e-9).expect("sample");
+        let s5 = at(5.0);
+        let err5 = s5.y[2] - z_rest;
+        let drift = s.iter().filter(|x| x.t >= 5.0).map(|x| (x.y[2] - s5.y[2]).abs()).fold(0.0, f64::max);
+        let slide = s.iter().filter(|x| x.t >= 5.0).map(|x| (x.y[0] - s5.y[0]).abs().max((x.y[1] - s5.y[1]).abs())).fold(0.0, f64::max);
+        let last = s.last().unwrap();
+        println!(
+            "m {m} k {k:e} n {n} e {e}: δ_s {delta:.9e} m; z(5 s) − z_rest = {err5:.3e} m; max |z − z(5 s)| over [5, 20] s = {drift:.3e} m; \
+             horizontal drift {slide:.3e} m; F_n(20 s) = {:.12} N (m g = {:.12})",
+            last.contacts.first().map_or(f64::NAN, |c| c.normal_force),
+            m * G
+        );
+        // Settling: the contact oscillation (ω = √(n k δ^{n−1}/m)) decays at
+        // ζω = (3/4) c g (from the damping term 3/2 c k δⁿ δ̇ = 3/2 c m g δ̇),
+        // 1/(ζω) ≈ 0.5 s or less here, so after 5 s the residual is < e^{−10}
+        // of a sub-mm post-bounce oscillation; what is left is the integrator's
+        // absolute error (atol 1e-13 on q, rtol 1e-10): 1e-11 m (2e-7 of δ_s
+        // for the stiffer set) leaves a factor ~400 over the measured 2.5e-14 m.
+        assert!(err5.abs() < 1e-11, "m {m} k {k} n {n}: rests at {} m, closed form {z_rest} m (err {err5:e})", s5.y[2]);
+        // Sinking: at equilibrium the right-hand side is zero up to round-off;
+        // any drift would be a leak in the contact force. 1e-12 m over 15 s
+        // (measured ≤ 5e-14 m: the residual decay and round-off).
+        assert!(drift < 1e-12, "m {m} k {k} n {n}: height drifted {drift:e} m after settling");
+        assert!(slide < 1e-12, "m {m}: slid {slide:e} m horizontally at rest");
+        // The record at rest: one contact, normal +z, depth δ_s, F_n = m g.
+        assert_eq!(last.contacts.len(), 1);
+        let c = &last.contacts[0];
+        assert!((c.normal - Vector3::z()).norm() < 1e-12, "normal {:?}", c.normal);
+        assert!((c.depth - delta).abs() < 1e-11, "depth {} vs {delta}", c.depth);
+        // F_n error = n × relative depth error (≤ 1e-11 m / δ_s ≥ 5e-5 m): 1e-6.
+        assert!((c.normal_force - m * G).abs() < 1e-6 * m * G, "F_n {} vs m g {}", c.normal_force, m * G);
+        assert!((c.point - Vector3::new(last.y[0], last.y[1], last.y[2] - r)).norm() < 1e-12, "contact point {:?}", c.point);
+        // Joint reactions net the contact force out: the ball's weight is the
+        // plane's, so the z slider carries nothing and the x, y sliders only
+        // their carriers (2 m_c g, m_c g). 1e-6 N (the F_n error above).
+        let mut d = Dynamics::with_environment(&model, vec![plane("floor", [0.0; 3], [0.0; 3], material(k, n, e, 1.0, 0.8, 0.6, 0.01))]).unwrap();
+        let mut dy = vec![0.0; last.y.len()];
+        d.derivatives(&last.y, Inputs::default(), &mut dy).unwrap();
+        let reactions = d.joint_reactions(&last.y);
+        for (j, expected) in [(0usize, 2.0 * 0.1 * G), (1, 0.1 * G), (2, 0.0)] {
+            let f = reactions[j].0;
+            assert!((f - Vector3::new(0.0, 0.0, expected)).norm() < 1e-6, "m {m}: joint {j} reaction {f:?}, expected {expected} N up");
+        }
+        // Its stored energy is k δ^{n+1}/(n+1).
+        let ec = k * c.depth.powf(n + 1.0) / (n + 1.0);
+        assert!((last.energy.contact - ec).abs() < 1e-12 * ec.max(1e-300), "Energy.contact {} vs {ec}", last.energy.contact);
+    }
+}
+
+// ---------------------------------------------------------------- 2. restitution
+
+/// Exit/entry speed ratio of the first impact of a ball of mass `m` and radius
+/// `r` dropped from rest at `h = v²/2g` (or, with `gravity = 0`, launched at
+/// −v from 1 mm above the plane). Entry and exit speeds are taken from the
+/// last sample before the first contact and the first after separation,
+/// carried to the contact height `z = r` by the free-flight energy balance
+/// `v_c² = v² + 2 g (z − r)` (exact in ballistic flight), so the sampling grid
+/// does not enter.
+fn measured_restitution(m: f64, r: f64, params: ContactParams, v: f64, gravity: f64) -> f64 {
+    let model = ball_xyz(m, r, 0.1, gravity);
+    let floor = plane("floor", [0.0; 3], [0.0; 3], params);
+    let (z0, u0) = if gravity > 0.0 { (r + v * v / (2.0 * gravity), 0.0) } else { (r + 1e-3, -v) };
+    let t_fall = if gravity > 0.0 { v / gravity } else { 1e-3 / v };
+    // Undamped contact time scale X/v, X = ((n+1) m v²/2k)^{1/(n+1)}; an
+    // impact lasts ~3 X/v. The window ends before a second impact.
+    let t_end = t_fall + 6.0 * undamped_depth(m, params.stiffness, params.exponent, v) / v;
+    let dt = t_end / 4000.0;
+    let s = simulate(&model, &[floor], &state(&[0.0, 0.0, z0], &[0.0, 0.0, u0]), &grid(t_end, dt), 1e-11, 1e-14, dt);
+    let first = s.iter().position(|x| !x.contacts.is_empty()).expect("the ball reaches the plane");
+    let last = first + s[first..].iter().position(|x| x.contacts.is_empty()).expect("the ball leaves the plane") - 1;
+    assert!(s[last + 1..].iter().all(|x| x.contacts.is_empty()), "a second contact within the window");
+    let speed_at_plane = |x: &Sample| (x.y[5] * x.y[5] + 2.0 * gravity * (x.y[2] - r)).sqrt();
+    let (before, after) = (&s[first - 1], &s[last + 1]);
+    assert!(before.y[5] < 0.0 && after.y[5] > 0.0);
+    speed_at_plane(after) / speed_at_plane(before)
+}
+
+/// `X = ((n+1) m v²/2k)^{1/(n+1)}`, the undamped, weightless maximum depth.
+fn undamped_depth(m: f64, k: f64, n: f64, v: f64) -> f64 {
+    ((n + 1.0) * m * v * v / (2.0 * k)).powf(1.0 / (n + 1.0))
+}
+
+/// Independent reference for an impact *with weight*: the 1-D problem
+/// `m δ̈ = m g − max(0, k δⁿ (1 + 3/2 c δ̇))`, `δ(0) = 0`, `δ̇(0) = v`, by
+/// fixed-step RK4 (Δt = X/v / 20000), exit located by linear interpolation
+/// on the last step; returns `−δ̇(exit)/v`.
+fn reference_restitution_with_weight(m: f64, k: f64, n: f64, c: f64, v: f64, g: f64) -> f64 {
+    let h = undamped_depth(m, k, n, v) / v / 20000.0;
+    let acc = |d: f64, dd: f64| g - if d > 0.0 { (k * d.powf(n) * (1.0 + 1.5 * c * dd)).max(0.0) / m } else { 0.0 };
+    let (mut d, mut dd) = (0.0f64, v);
+    loop {
+        let k1 = acc(d, dd);
+        let (d2, v2) = (d + 0.5 * h * dd, dd + 0.5 * h * k1);
+        let k2 = acc(d2, v2);
+        let (d3, v3) = (d + 0.5 * h * v2, dd + 0.5 * h * k2);
+        let k3 = acc(d3, v3);
+        let (d4, v4) = (d + h * v3, dd + h * k3);
+        let k4 = acc(d4, v4);
+        let dn = d + h / 6.0 * (dd + 2.0 * v2 + 2.0 * v3 + v4);
+        let vn = dd + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        if dn <= 0.0 && vn < 0.0 {
+            let f = d / (d - dn);
+            return -(dd + f * (vn - dd)) / v;
+        }
+        (d, dd) = (dn, vn);
+    }
+}
+
+/// e measured against the e the material was made with (`restitution` at
+/// `impact_speed`, through the scenario spec), and at twice that speed
+/// against the law's own map `restitution_for_dissipation(c, 2v, n)`.
+///
+/// The map (like the README's derivation) is the weightless impact. A drop
+/// adds the weight during contact, and with it one more dimensionless group,
+/// `g X / v²` (the potential `m g X` over the contact against `m v²`): the
+/// rebound climbs against gravity while damped, so e falls by ≈ 1.4 g X/v²
+/// (e = 0.3) or ≈ 0.7 g X/v² (e = 0.7). With the default-like k = 2e5,
+/// m = 1 kg, v = 1 m/s, g X/v² = 0.08 and a drop rebounds with e ≈ 0.153
+/// where 0.3 was set — physics, not a fault: the coupled run matches an
+/// independent 1-D integration with weight to 1e-5. So the drop is checked
+/// against that reference, and, stiff (k = 1e9, g X/v² = 2.7e-3), against
+/// the set e within 2 g X/v².
+#[test]
+fn measured_restitution_matches_the_set_coefficient() {
+    let (m, r, n, v) = (1.0, 0.05, 1.5, 1.0);
+    for &e in &[0.3, 0.7] {
+        for &k in &[2.0e5, 1.0e9] {
+            let p = material(k, n, e, v, 0.8, 0.6, 0.01);
+            let c = p.dissipation;
+            let e2_law = sinew_contact::restitution_for_dissipation(c, 2.0 * v, n);
+            // Weightless impact: exactly the law's 1-D impact problem.
+            let e0 = measured_restitution(m, r, p, v, 0.0);
+            let e0_2 = measured_restitution(m, r, p, 2.0 * v, 0.0);
+            // Dropped under gravity from h = v²/2g.
+            let eg = measured_restitution(m, r, p, v, G);
+            let eg_2 = measured_restitution(m, r, p, 2.0 * v, G);
+            let (ref_g, ref_g2) = (reference_restitution_with_weight(m, k, n, c, v, G), reference_restitution_with_weight(m, k, n, c, 2.0 * v, G));
+            let (gx, gx2) = (G * undamped_depth(m, k, n, v) / (v * v), G * undamped_depth(m, k, n, 2.0 * v) / (4.0 * v * v));
+            println!(
+                "e {e}, k {k:e} (c = {c:.6} s/m): weightless e(v) = {e0:.8}, e(2v) = {e0_2:.8} (law {e2_law:.8}); \
+                 dropped e(v) = {eg:.7} (1-D ref {ref_g:.7}, gX/v² {gx:.2e}), e(2v) = {eg_2:.7} (ref {ref_g2:.7}, gX/v² {gx2:.2e})"
+            );
+            // The map is accurate to ~1e-9 (RK4, Δτ = 5e-4; its round trip is
+            // tested in sinew-contact), the coupled integration to ~1e-8
+            // (rtol 1e-11); entry/exit carry no sampling error. Bound 1e-6.
+            assert!((e0 - e).abs() < 1e-6, "e {e} k {k}: measured {e0} at the reference speed");
+            assert!((e0_2 - e2_law).abs() < 1e-6, "e {e} k {k}: measured {e0_2} at 2v, law {e2_law}");
+            assert!(e0_2 < e - 0.05, "e {e}: e at twice the speed ({e0_2}) is not clearly lower");
+            // Dropped: the 1-D reference with weight (its own RK4 + linear exit
+            // interpolation error ~1e-8); 1e-6.
+            assert!((eg - ref_g).abs() < 1e-6, "e {e} k {k}: dropped, measured {eg}, 1-D reference {ref_g}");
+            assert!((eg_2 - ref_g2).abs() < 1e-6, "e {e} k {k}: dropped at 2v, measured {eg_2}, 1-D reference {ref_g2}");
+            // Weight only lowers e, by O(g X/v²): within 2 g X/v² of the weightless value.
+            assert!(eg < e && e - eg < 2.0 * gx, "e {e} k {k}: dropped {eg}, gX/v² {gx}");
+            assert!(eg_2 < e2_law, "e {e} k {k}: dropped at 2v {eg_2}, law {e2_law}, gX/v² {gx2}");
+            assert!(eg_2 < eg, "e falls with impact speed");
+        }
+    }
+}
+
+// ---------------------------------------------------------------- 3. friction on a slope
+
+/// A ball (sphere collision, so one contact point whatever the corner
+/// choice of a box would be) on two prismatic joints: first along the normal
+/// of a plane pitched by θ (a carrier of mass `m_c`), then along the plane's
+/// downhill tangent. Both joint frames are pitched by θ like the plane, so
+/// joint z is the plane normal `(sin θ, 0, cos θ)` and joint x the downhill
+/// direction `(cos θ, 0, −sin θ)`.
+fn slope_block(m: f64, r: f64, m_c: f64, theta: f64) -> Model {
+    let urdf = format!(
+        r#"<?xml version="1.0"?>
+<robot name="slope_block">
+  <link name="ground"/>
+  <link name="carrier">{carrier}</link>
+  <link name="block">{block}<collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="{r}"/></geometry></collision></link>
+  <joint name="normal" type="prismatic"><parent link="ground"/><child link="carrier"/><origin xyz="0 0 0" rpy="0 {theta} 0"/><axis xyz="0 0 1"/><limit lower="-10" upper="10" effort="1" velocity="1"/></joint>
+  <joint name="along" type="prismatic"><parent link="carrier"/><child link="block"/><origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="1 0 0"/><limit lower="-10" upper="10" effort="1" velocity="1"/></joint>
+</robot>
+"#,
+        carrier = inertial(m_c, 1e-9),
+        block = inertial(m, 0.4 * m * r * r),
+    );
+    load("name: slope_block\nurdf: slope_block.urdf\ngravity: [0.0, 0.0, -9.81]\njoint_limits: { enforce: false }\n", &urdf)
+}
+
+/// Root of the Hollars law's rising branch `μ(s) = target`, `s < 1`.
+fn creep_root(p: &ContactParams, target: f64) -> f64 {
+    let (mut lo, mut hi) = (0.0, p.transition_velocity);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if sinew_contact::friction_coefficient(p, mid) < target { lo = mid } else { hi = mid }
+    }
+    0.5 * (lo + hi)
+}
+
+#[test]
+fn block_on_slope_creeps_below_friction_angle_and_slides_above() {
+    let (m, r, m_c, k, n) = (1.0, 0.05, 1e-6, 1.0e6, 1.5);
+    let p = material(k, n, 0.5, 1.0, 0.8, 0.6, 0.01);
+    for &tan_theta in &[0.5, 1.0] {
+        let theta: f64 = f64::atan(tan_theta);
+        let model = slope_block(m, r, m_c, theta);
+        let slope = plane("slope", [0.0; 3], [0.0, theta, 0.0], p);
+        // The plane presses on the ball with the normal weight of ball and
+        // carrier (the carrier moves along the normal only); the downhill
+        // weight is the ball's alone.
+        let f_n = (m + m_c) * G * theta.cos();
+        let delta = (f_n / k).powf(1.0 / n);
+        let y0 = state(&[r - delta, 0.0], &[0.0, 0.0]);
+        let t_end = if tan_theta < p.static_friction { 2.0 } else { 1.0 };
+        let s = simulate(&model, &[slope.clone()], &y0, &grid(t_end, 1e-3), 1e-9, 1e-12, 1e-3);
+        let last = s.last().unwrap();
+        let c = &last.contacts[0];
+        let normal = Vector3::new(theta.sin(), 0.0, theta.cos());
+        assert!((c.normal - normal).norm() < 1e-12, "normal of the pitched plane {:?}", c.normal);
+        if tan_theta < p.static_friction {
+            // Below the friction angle: the load sits on the rising branch,
+            // creep speed = root of μ(v) = m g sin θ / F_n < v_t.
+            let v_star = creep_root(&p, m * G * theta.sin() / f_n);
+            let vmax = s.iter().map(|x| x.y[3].abs()).fold(0.0, f64::max);
+            let creep = last.y[1] - s[0].y[1];
+            println!(
+                "tan θ {tan_theta}: peak slip {vmax:.6e} m/s (v_t {}), creep over 2 s {creep:.6e} m (bound {}), final {:.9e} m/s vs root {v_star:.9e}",
+                p.transition_velocity,
+                2.0 * p.transition_velocity,
+                last.y[3]
+            );
+            assert!(vmax < p.transition_velocity, "slip {vmax} m/s reached v_t");
+            assert!(creep.abs() < p.transition_velocity * 2.0, "crept {creep} m in 2 s");
+            // Steady state long before 2 s (slip rate ~ g cos θ (2μ_s−μ_d)/v_t ≈ 900/s):
+            // the creep speed is the root of the law, 1e-6 relative (rtol 1e-9).
+            assert!((last.y[3] - v_star).abs() < 1e-6 * v_star, "creep {} m/s, root {v_star}", last.y[3]);
+            assert!((c.normal_force - f_n).abs() < 1e-6 * f_n, "F_n {} vs {f_n}", c.normal_force);
+        } else {
+            // Above: sliding; far above v_t, μ → μ_d + 2(μ_s − μ_d)/(1+s²).
+            let a_closed = G * (theta.sin() - p.dynamic_friction * theta.cos() * (m + m_c) / m);
+            let at = |t: f64| s.iter().find(|x| (x.t - t).abs() < 1e-9).expect("sample");
+            let (s1, s2) = (at(0.5), at(1.0));
+            let a_meas = (s2.y[3] - s1.y[3]) / (s2.t - s1.t);
+            println!(
+                "tan θ {tan_theta}: a = {a_meas:.9} m/s² over [0.5, 1] s, g (sin θ − μ_d cos θ) = {a_closed:.9} (rel {:.2e}); slip at 0.5 s {:.4} m/s",
+                (a_meas - a_closed) / a_closed,
+                s1.y[3]
+            );
+            // As asked: 2 %. (The residual 2(μ_s − μ_d)/(1+s²) at s > 100 is < 4e-5 of μ_d.)
+            assert!((a_meas - a_closed).abs() < 0.02 * a_closed, "a {a_meas} vs {a_closed}");
+            // Tighter, pointwise: u̇ equals the Hollars law at each sample's slip speed.
+            for x in s.iter().filter(|x| x.t >= 0.5) {
+                let mu = sinew_contact::friction_coefficient(&p, x.y[3]);
+                let a_law = G * theta.sin() - mu * x.contacts[0].normal_force / m;
+                assert!((x.udot[1] - a_law).abs() < 1e-9 * G, "t {}: u̇ {} vs law {a_law}", x.t, x.udot[1]);
+                assert!((x.contacts[0].normal_force - f_n).abs() < 1e-6 * f_n, "t {}: F_n {}", x.t, x.contacts[0].normal_force);
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------- 4. impact excites the bone
+
+const BONE_L: f64 = 0.3;
+const SPHERE_R: f64 = 0.02;
+
+/// A beam along x (EI = 44 N m², ρ = 1 kg/m, 2 elements, bending in z, no
+/// damping) on a revolute joint about y at the origin (q > 0 swings the tip
+/// down), with a 0.5 kg head at the tip. `on_tip_body`: the sphere is a
+/// `<collision>` of the head, a URDF child link on a fixed joint at x = L;
+/// otherwise it is a `<collision>` of the beam itself at station L.
+fn swinging_bone(on_tip_body: bool) -> Model {
+    let sphere = format!(r#"<geometry><sphere radius="{SPHERE_R}"/></geometry>"#);
+    let (bone_col, head_col) = if on_tip_body {
+        (String::new(), format!(r#"<collision><origin xyz="0 0 0" rpy="0 0 0"/>{sphere}</collision>"#))
+    } else {
+        (format!(r#"<collision><origin xyz="{BONE_L} 0 0" rpy="0 0 0"/>{sphere}</collision>"#), String::new())
+    };
+    let urdf = format!(
+        r#"<?xml version="1.0"?>
+<robot name="swinging_bone">
+  <link name="ground"/>
+  <link name="bone">{bone_in}{bone_col}</link>
+  <link name="head">{head_in}{head_col}</link>
+  <joint name="pivot" type="revolute"><parent link="ground"/><child link="bone"/><origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-10" upper="10" effort="1" velocity="1"/></joint>
+  <joint name="neck" type="fixed"><parent link="bone"/><child link="head"/><origin xyz="{BONE_L} 0 0" rpy="0 0 0"/></joint>
+</robot>
+"#,
+        bone_in = inertial(0.3, 1e-3),
+        head_in = inertial(0.5, 1e-4),
+    );
+    let yaml = format!(
+        "name: swinging_bone\nurdf: swinging_bone.urdf\ngravity: [0.0, 0.0, -9.81]\njoint_limits: {{ enforce: false }}\n\
+         flexible_links:\n  - link: bone\n    length: {BONE_L}\n    axis: [1, 0, 0]\n    bending_direction: [0, 0, 1]\n    \
+         youngs_modulus: 1.0e10\n    second_moment_of_area: 4.4e-9\n    mass_per_length: 1.0\n    surface_distance: 0.01\n    \
+         elements: 2\n    damping: 0.0\n"
+    );
+    load(&yaml, &urdf)
+}
+
+/// Three set-ups that must give the same motion: the sphere on the tip body
+/// against the plane; the same sphere as a collision of the beam itself at
+/// station L (its section frame there is the tip body's frame); and the tip
+/// body's sphere against the top face of a box at the plane's height (the
+/// sphere–box pair of parry instead of sphere–half-space). Each: the impact
+/// makes deflection and strain jump, and total energy is conserved.
+#[test]
+fn impact_excites_the_bone_and_elastic_contact_conserves_energy() {
+    // The plane is hit when the rigid tip reaches q = 0.4 rad.
+    let z_plane = -BONE_L * 0.4f64.sin() - SPHERE_R;
+    let elastic = ContactParams { stiffness: 2.0e5, exponent: 1.5, dissipation: 0.0, static_friction: 0.0, dynamic_friction: 0.0, transition_velocity: 0.01 };
+    let box_top = EnvObject {
+        name: "table".into(),
+        pose: pose_from_xyz_rpy([0.25, 0.0, z_plane - 0.1], [0.0; 3]),
+        shape: Shape::Box { half_extents: Vector3::new(0.5, 0.5, 0.1) },
+        params: elastic,
+    };
+    let cases = [
+        ("tip-body sphere on a plane", true, plane("floor", [0.0, 0.0, z_plane], [0.0; 3], elastic)),
+        ("beam sphere at station L on a plane", false, plane("floor", [0.0, 0.0, z_plane], [0.0; 3], elastic)),
+        ("tip-body sphere on a box top", true, box_top),
+    ];
+    let mut histories: Vec<Vec<Sample>> = Vec::new();
+    for (label, on_tip_body, object) in cases {
+        let model = swinging_bone(on_tip_body);
+        assert_eq!(model.n_coords, 5, "pivot + 2 × 2 flex coordinates");
+        let y0 = vec![0.0; 2 * model.n_coords]; // horizontal, at rest, undeformed
+        let s = simulate(&model, &[object], &y0, &grid(0.4, 1e-4), 1e-10, 1e-13, 1e-3);
+        let link = &model.flexible[0];
+        let o = link.coord_offset;
+        let tip_w = |x: &Sample| x.y[o + 2];
+        // Largest surface strain along the bone (21 stations). (The root
+        // section carries almost no moment: the pivot is free and the carrier
+        // massless, so the strain peaks inside the span.)
+        let strain = |x: &Sample| (0..=20).map(|i| link.surface_strain(&x.y[o..o + 4], BONE_L * i as f64 / 20.0).abs()).fold(0.0, f64::max);
+        let first = s.iter().position(|x| !x.contacts.is_empty()).expect("the tip reaches the plane");
+        let t_c = s[first].t;
+        let pre = &s[..first];
+        let episode_end = first + s[first..].iter().position(|x| x.contacts.is_empty()).unwrap_or(s.len() - first);
+        let during = &s[first..episode_end];
+        let max_abs = |xs: &[Sample], f: &dyn Fn(&Sample) -> f64| xs.iter().map(|x| f(x).abs()).fold(0.0, f64::max);
+        let (w_pre, w_imp) = (max_abs(pre, &tip_w), max_abs(during, &tip_w));
+        let (e_pre, e_imp) = (max_abs(pre, &strain), max_abs(during, &strain));
+        let early = &s[first..(first + 50).min(s.len())];
+        let (w_early, e_early) = (max_abs(early, &tip_w), max_abs(early, &strain));
+        let peak_f = during.iter().map(|x| x.contacts[0].normal_force).fold(0.0, f64::max);
+        let energies: Vec<f64> = s.iter().map(|x| x.energy.total()).collect();
+        let scale = s.iter().map(|x| x.energy.kinetic).fold(0.0, f64::max);
+        let drift = energies.iter().map(|e| (e - energies[0]).abs()).fold(0.0, f64::max);
+        let ec_max = s.iter().map(|x| x.energy.contact).fold(0.0, f64::max);
+        let eb_max = during.iter().map(|x| x.energy.bone_strain).fold(0.0, f64::max);
+        let eb_pre = pre.iter().map(|x| x.energy.bone_strain).fold(0.0, f64::max);
+        println!(
+            "{label}: contact at t = {t_c:.4} s for {:.4} s, peak F_n {peak_f:.2} N; tip deflection {w_pre:.3e} m before, {w_early:.3e} in the first 5 ms, {w_imp:.3e} during; \
+             max strain {e_pre:.3e} before, {e_early:.3e} in 5 ms, {e_imp:.3e} during; energy: max kinetic {scale:.5} J, max contact {ec_max:.5} J, \
+             bone strain {eb_pre:.3e} J before, {eb_max:.3e} J during; |ΔE_total| max {drift:.3e} J ({:.2e} relative)",
+            during.len() as f64 * 1e-4,
+            drift / scale
+        );
+        // The impact (peak ~200 N, 25× the weight of the head) loads the tip far
+        // beyond the swing's inertial loading: deflection and strain jump by
+        // more than 5× (measured ≈ 16× and ≈ 6–8×; printed above) ...
+        assert!(w_imp > 5.0 * w_pre, "{label}: tip deflection {w_imp} during impact vs {w_pre} before");
+        assert!(e_imp > 5.0 * e_pre, "{label}: strain {e_imp} during impact vs {e_pre} before");
+        // ... and sharply: more than 3× the pre-impact peak within 5 ms of first contact.
+        assert!(w_early > 3.0 * w_pre && e_early > 3.0 * e_pre, "{label}: deflection/strain rise slowly after contact");
+        // Both the contact potential and the bone strain take a real share of
+        // the energy during the impact, so the balance below tests them.
+        assert!(ec_max > 0.1 * scale && eb_max > 10.0 * eb_pre, "{label}: contact {ec_max} J, bone {eb_max} J (before {eb_pre}) of {scale} J");
+        // Conservative system (no beam damping, c = 0, μ = 0): total energy
+        // (kinetic + gravity + bone strain + contact) is constant. BDF at
+        // rtol 1e-10 keeps it to ~1e-10 of the kinetic energy; the bound is
+        // 1e-7 (the brief's ~1e-4 would not catch a small inconsistency: a
+        // contact force applied with wrong partial velocities or a depth that
+        // disagrees with Energy.contact breaks it by O(1) of the contact energy).
+        assert!(drift < 1e-7 * scale, "{label}: energy drift {drift:e} J of {scale} J");
+        histories.push(s);
+    }
+    // The three set-ups describe the same mechanics: same histories to the
+    // integrator's error (rtol 1e-10; histories of a lightly damped contact
+    // problem separate by the local-error level times the number of steps).
+    for (i, s) in histories.iter().enumerate().skip(1) {
+        let d = s.iter().zip(&histories[0]).map(|(a, b)| a.y.iter().zip(&b.y).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max)).fold(0.0, f64::max);
+        println!("case {i} vs case 0: max |Δy| = {d:.3e}");
+        assert!(d < 1e-6, "case {i} differs from case 0 by {d}");
+    }
+}
+
+// ---------------------------------------------------------------- rotating contact point
+
+/// The contact point's velocity must include the body's rotation,
+/// `v_p = v_o + ω × (p − o)`: a rigid arm (no flexible link) on a revolute
+/// joint at its frame origin carries a sphere at x = L, so the frame origin
+/// never moves and the whole penetration rate comes from `ω × (p − o)`.
+/// Weightless, it sweeps through q = 0, where the sphere meets a plane at
+/// z = −r: depth `δ = L sin q`, so the impact is the 1-D impact of the
+/// effective mass `I/L²` at `v = ω L` up to O((X/L)²) (X/L = 2.3e-3 here).
+/// Expected `ω_out/ω_in = e` set at `v`; a point velocity without the
+/// rotation term would see no penetration rate, no damping, and `e = 1`.
+#[test]
+fn rotating_arm_impact_has_the_set_restitution() {
+    let (l, r, v, k, n) = (0.3, 0.02, 1.0, 1.0e8, 1.5);
+    let urdf = format!(
+        r#"<?xml version="1.0"?>
+<robot name="arm">
+  <link name="ground"/>
+  <link name="arm"><inertial><origin xyz="{l} 0 0" rpy="0 0 0"/><mass value="1.0"/><inertia ixx="1e-4" iyy="1e-4" izz="1e-4" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><origin xyz="{l} 0 0" rpy="0 0 0"/><geometry><sphere radius="{r}"/></geometry></collision></link>
+  <joint name="pivot" type="revolute"><parent link="ground"/><child link="arm"/><origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-10" upper="10" effort="1" velocity="1"/></joint>
+</robot>
+"#
+    );
+    let model = load("name: arm\nurdf: arm.urdf\ngravity: [0.0, 0.0, 0.0]\njoint_limits: { enforce: false }\n", &urdf);
+    for &e in &[0.3, 0.7] {
+        let p = material(k, n, e, v, 0.0, 0.0, 0.01);
+        let floor = plane("floor", [0.0, 0.0, -r], [0.0; 3], p);
+        let omega = v / l;
+        let (q0, t_end) = (-0.01, 0.01 / omega * 2.0 + 0.01);
+        let dt = t_end / 4000.0;
+        let s = simulate(&model, &[floor], &state(&[q0], &[omega]), &grid(t_end, dt), 1e-11, 1e-14, dt);
+        let first = s.iter().position(|x| !x.contacts.is_empty()).expect("contact");
+        let last = first + s[first..].iter().position(|x| x.contacts.is_empty()).expect("separation") - 1;
+        let (w_in, w_out) = (s[first - 1].y[1], -s[last + 1].y[1]);
+        let measured = w_out / w_in;
+        println!("rotating arm, e {e}: ω_out/ω_in = {measured:.8} (contact {:.2} ms)", (last - first + 1) as f64 * dt * 1e3);
+        // Corrections O((X/L)²) ≈ 5e-6 and the integration (rtol 1e-11): 1e-4.
+        assert!((measured - e).abs() < 1e-4, "e {e}: measured {measured}");
+    }
+}
+
+// ---------------------------------------------------------------- 5. runner end to end
+
+/// `tests/fixtures/contact_bounce.yaml`: a 1 kg ball (r = 0.05 m) on a
+/// vertical prismatic joint dropped 5 cm onto an elastic plane (k = 2e5,
+/// n = 1.5, restitution 1); 0.25 s covers the first bounce only (the second
+/// impact would be at ≈ 0.33 s).
+#[test]
+fn runner_writes_one_contact_episode_per_bounce() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = tempfile::tempdir().unwrap();
+    let opts = sinew::run::RunOptions { out_dir: dir.path().to_path_buf(), plots: false, progress: false };
+    let report = sinew::run::run_scenario(&root.join("tests/fixtures/contact_bounce.yaml"), &opts).expect("runs");
+    assert_eq!(report.summary.status, "completed");
+    let (m, h, k, n): (f64, f64, f64, f64) = (1.0, 0.05, 2.0e5, 1.5);
+    let dt = 1e-4;
+    // Closed forms: impact at t_i = √(2h/g) with v_i = √(2 g h); deepest point
+    // from ½ m v_i² + m g δ = k δ^{n+1}/(n+1) (undamped, weight included).
+    let t_i = (2.0 * h / G).sqrt();
+    let v_i = (2.0 * G * h).sqrt();
+    let (mut lo, mut hi) = (0.0f64, 0.1f64);
+    for _ in 0..200 {
+        let d = 0.5 * (lo + hi);
+        if k * d.powf(n + 1.0) / (n + 1.0) < 0.5 * m * v_i * v_i + m * G * d { lo = d } else { hi = d }
+    }
+    let d_max = 0.5 * (lo + hi);
+
+    // contacts.csv
+    let mut rdr = csv::Reader::from_path(dir.path().join("contacts.csv")).expect("contacts.csv");
+    let header: Vec<String> = rdr.headers().unwrap().iter().map(String::from).collect();
+    let rows: Vec<csv::StringRecord> = rdr.records().map(|r| r.unwrap()).collect();
+    assert_eq!(rows.len(), 1, "one episode for one bounce");
+    let get = |name: &str| -> String { rows[0][header.iter().position(|h| h == name).unwrap_or_else(|| panic!("column {name}"))].to_string() };
+    let num = |name: &str| -> f64 { get(name).parse().unwrap() };
+    assert_eq!(get("shape"), "ball.0");
+    assert_eq!(get("object"), "floor");
+    assert_eq!(get("ongoing"), "false");
+    let (start, end, peak_t, peak_f, depth, impulse) = (num("start"), num("end"), num("peak_time"), num("peak_normal_force"), num("max_depth"), num("impulse"));
+    println!(
+        "episode: start {start} (t_i {t_i:.6}), end {end}, peak {peak_f:.6} N at {peak_t}, max depth {depth:.9e} (closed form {d_max:.9e}), impulse {impulse:.6} N s"
+    );
+    assert!(start < peak_t && peak_t < end, "start {start} < peak {peak_t} < end {end}");
+    // Events are resolved at the output interval: the first sample in contact is within dt after t_i.
+    assert!(start >= t_i - 1e-9 && start <= t_i + dt + 1e-9, "start {start}, impact at {t_i}");
+    // Undamped: F = k δⁿ is monotone in δ, so the peak-force sample is the deepest one.
+    assert!((peak_f - k * depth.powf(n)).abs() < 1e-9 * peak_f, "peak {peak_f} N vs k δ_maxⁿ {}", k * depth.powf(n));
+    // Sampling misses the true maximum by at most ½ (F/m)(dt/2)² ≈ 2e-7 m (2.5e-5 relative).
+    assert!(depth <= d_max * (1.0 + 1e-6) && depth > d_max * (1.0 - 1e-4), "max depth {depth} vs {d_max}");
+    // Symmetric (elastic) pulse: the peak is mid-episode within two samples.
+    assert!((peak_t - 0.5 * (start + end)).abs() <= 2.0 * dt + 1e-9);
+    // Impulse: m (v_in + v_out) + m g t_contact = 2 m v_i + m g (end − start);
+    // trapezoid over ~270 samples, episode ends resolved to a sample: 1e-3.
+    let j = 2.0 * m * v_i + m * G * (end - start);
+    assert!((impulse - j).abs() < 1e-3 * j, "impulse {impulse} vs {j}");
+
+    // summary.json holds the same episode.
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap()).unwrap();
+    let list = summary["contacts"].as_array().expect("summary.json contacts");
+    assert_eq!(list.len(), 1);
+    let e = &list[0];
+    assert_eq!(e["shape"], "ball.0");
+    assert_eq!(e["object"], "floor");
+    assert_eq!(e["ongoing"], false);
+    for (key, v) in [("start", start), ("end", end), ("peak_time", peak_t), ("peak_normal_force", peak_f), ("max_depth", depth), ("impulse", impulse)] {
+        assert_eq!(e[key].as_f64().unwrap(), v, "summary.json {key}");
+    }
+    let pp = e["peak_point"].as_array().unwrap();
+    // The deepest point of the sphere, at z = −δ on the deepest sample.
+    assert!((pp[2].as_f64().unwrap() + depth).abs() < 1e-12 && pp[0] == 0.0 && pp[1] == 0.0, "peak point {pp:?} (sphere bottom at −δ)");
+
+    // timeseries.csv: the contact force column peaks at the same value, and
+    // energy.total (kinetic + gravity + contact) is conserved.
+    let mut rdr = csv::Reader::from_path(dir.path().join("timeseries.csv")).unwrap();
+    let th: Vec<String> = rdr.headers().unwrap().iter().map(String::from).collect();
+    let col = |name: &str| th.iter().position(|x| x == name).unwrap_or_else(|| panic!("timeseries column {name} in {th:?}"));
+    let (cf, et, ec, tc) = (col("contact.ball.0.normal_force"), col("energy.total"), col("energy.contact"), col("time"));
+    let data: Vec<Vec<f64>> = rdr.records().map(|r| r.unwrap().iter().map(|v| v.parse().unwrap()).collect()).collect();
+    let f_max = data.iter().map(|r| r[cf]).fold(0.0, f64::max);
+    assert!((f_max - peak_f).abs() <= 1e-12 * peak_f, "timeseries peak {f_max} vs contacts.csv {peak_f}");
+    let in_contact: Vec<f64> = data.iter().filter(|r| r[cf] > 0.0).map(|r| r[tc]).collect();
+    assert_eq!((in_contact[0], *in_contact.last().unwrap()), (start, end));
+    let e0 = data[0][et];
+    let drift = data.iter().map(|r| (r[et] - e0).abs()).fold(0.0, f64::max);
+    let ec_max = data.iter().map(|r| r[ec]).fold(0.0, f64::max);
+    println!("runner: energy.total drift {drift:.3e} J (m g h = {:.4} J), max energy.contact {ec_max:.5} J", m * G * h);
+    assert!(ec_max > 0.5 * m * G * h, "energy.contact should hold the impact energy at the deepest point");
+    // Scenario rtol 1e-9: 1e-6 of m g h.
+    assert!(drift < 1e-6 * m * G * h, "energy drift {drift} J");
+}
