@@ -15,6 +15,7 @@ duration: 0.12                # s
 output_interval: 0.0002       # s
 strain_profile_interval: 0.005 # s
 initial_state:
+  flex: static                # bones start statically deflected under gravity, muscles and load
   joints:
     trunk: { q: 0.0, s: -2.0 }            # m, m/s: falling
     shoulder_flexion: { q: 0.5, s: 0.0 }  # rad
@@ -36,7 +37,7 @@ excitations:
 environment:
   - name: ground
     shape: { type: plane }
-    position: [0.0, 0.0, -0.604]  # m: 5 mm below the hand's lowest point at t = 0
+    position: [0.0, 0.0, -0.5998] # m: 5 mm below the hand's lowest point at t = 0
     rpy: [0.0, 0.0, 0.0]
     contact:
       stiffness: 2.0e6            # N/m^1.5, MODELLING CHOICE: palm soft tissue on a hard floor

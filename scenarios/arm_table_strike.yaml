@@ -14,6 +14,7 @@ duration: 0.4                 # s
 output_interval: 0.0005       # s (contact events are resolved at this interval)
 strain_profile_interval: 0.01 # s
 initial_state:
+  flex: static                # bones start statically deflected under gravity, muscles and load
   joints:
     shoulder_flexion: { q: 1.0, s: 0.0 }  # rad
     elbow: { q: 0.9, s: 0.0 }             # rad

@@ -124,10 +124,13 @@
       <inertia ixx="0.0012299" iyy="0.0008207" izz="0.0005015" ixy="0" ixz="0" iyz="0"/>
     </inertial>
     <collision>
-      <!-- MODELLING CHOICE: palm + fingers as a box, 0.03 thick (x, palm normal), 0.085 wide (y),
-           0.18 long (z, wrist to fingertips), hanging below the wrist -->
+      <!-- MODELLING CHOICE: palm + fingers as a capsule of radius 0.025 m (half the palm
+           thickness plus soft tissue), 0.18 m overall from the wrist to the fingertips (cylindrical
+           part 0.13 m), hanging below the wrist. A capsule rather than a box: the contact model
+           takes one (deepest) point per shape pair, and a box landing flat would switch between
+           corners discontinuously. -->
       <origin xyz="0 0 -0.09" rpy="0 0 0"/>
-      <geometry><box size="0.03 0.085 0.18"/></geometry>
+      <geometry><capsule radius="0.025" length="0.13"/></geometry>
     </collision>
   </link>
 

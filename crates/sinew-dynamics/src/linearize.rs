@@ -64,6 +64,72 @@ pub enum LinearizeError {
     /// An evaluation of the equations failed.
     #[error("{0}")]
     Dynamics(#[from] DynamicsError),
+    /// The static-deflection Newton iteration did not converge.
+    #[error("static deflection: Newton's method did not converge in {iterations} iterations (flex residual {residual:.3e} of tolerance {tolerance:.3e}); is the configuration loaded past a buckling or limit point?")]
+    NoStaticSolution {
+        /// Iterations done.
+        iterations: usize,
+        /// Largest residual / tolerance ratio reached.
+        residual: f64,
+        /// Tolerance (1 = the finite-difference noise level).
+        tolerance: f64,
+    },
+}
+
+/// The static deflection of every flexible link with the joints held at
+/// their coordinates in `y0`: the flex coordinates that solve
+/// `f_flex(q, u = 0) = 0` (elastic forces balance gravity, muscle and
+/// external loads; Kane's equations of the flex speeds at rest), by Newton's
+/// method on the finite-difference stiffness `K = −∂f/∂q` of [`linearize_with`],
+/// with each muscle's fiber re-equilibrated at the deflected path length.
+/// Returns `y0` with the flex coordinates and muscle states replaced; speeds
+/// are kept.
+pub fn static_flex(model: &Model, y0: &[f64], inputs: Inputs<'_>) -> Result<Vec<f64>, LinearizeError> {
+    let n = model.n_coords;
+    let nj = model.n_joint_coords;
+    if y0.len() != model.n_states() {
+        return Err(LinearizeError::StateLength { expected: model.n_states(), found: y0.len() });
+    }
+    if n == nj {
+        return Ok(y0.to_vec());
+    }
+    let locked: Vec<usize> = (0..nj).collect();
+    let activations: Vec<f64> = (0..model.muscles.len()).map(|i| y0[2 * n + 3 * i]).collect();
+    let zero = vec![0.0; n];
+    let mut q = y0[..n].to_vec();
+    let mut worst = f64::INFINITY;
+    let scales = crate::characteristic_scales(model);
+    let mut dynamics = Dynamics::new(model);
+    // Chord iterations: the stiffness is refreshed every few steps. The fibers
+    // are re-equilibrated at every step (their series compliance is not in K,
+    // which holds the muscle states), so convergence is linear, not quadratic.
+    let mut lin: Option<Linearization> = None;
+    const MAX_ITER: usize = 400;
+    for it in 0..MAX_ITER {
+        let y = crate::initial_state(model, &q, &zero, &activations)?;
+        if it % 10 == 0 {
+            lin = Some(linearize_with(model, &y, &locked, inputs)?);
+        }
+        let Some(l) = lin.as_ref() else { break };
+        let (_, f) = dynamics.mass_and_forcing(&y, inputs)?;
+        let r = DVector::from_iterator(l.free.len(), l.free.iter().map(|&c| f[c]));
+        worst = r.iter().zip(l.residual_tolerance.iter()).map(|(r, t)| r.abs() / t.max(f64::MIN_POSITIVE)).fold(0.0, f64::max);
+        if worst <= 1.0 {
+            let mut out = crate::initial_state(model, &q, &y0[n..2 * n], &activations)?;
+            out[n..2 * n].copy_from_slice(&y0[n..2 * n]);
+            return Ok(out);
+        }
+        let Some(dq) = l.stiffness.clone().lu().solve(&r) else {
+            return Err(LinearizeError::NoStaticSolution { iterations: it + 1, residual: worst, tolerance: 1.0 });
+        };
+        for (a, &c) in l.free.iter().enumerate() {
+            q[c] += dq[a];
+            if !q[c].is_finite() || dq[a].abs() > 1e3 * scales[c].max(1e-3) {
+                return Err(LinearizeError::NoStaticSolution { iterations: it + 1, residual: worst, tolerance: 1.0 });
+            }
+        }
+    }
+    Err(LinearizeError::NoStaticSolution { iterations: MAX_ITER, residual: worst, tolerance: 1.0 })
 }
 
 /// The linearized equations `M δq̈ + C δq̇ + K δq = r` in the free coordinates.

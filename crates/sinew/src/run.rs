@@ -323,13 +323,6 @@ fn bind(path: &Path, scenario: &Scenario, model: &Model) -> anyhow::Result<(Driv
         q[c] = init.q;
         u[c] = init.s;
     }
-    if scenario.initial_state.flex == sinew_scenario::FlexInit::Static {
-        let line = scenario.locate("initial_state.flex").map(|l| format!(":{l}")).unwrap_or_default();
-        anyhow::bail!(
-            "{}{line}: initial_state.flex: expected `zero` (`static` is reserved and not implemented yet), found `static`",
-            path.display()
-        );
-    }
     let mut motions = Vec::new();
     for d in &scenario.drives {
         let c = model
@@ -357,8 +350,14 @@ fn bind(path: &Path, scenario: &Scenario, model: &Model) -> anyhow::Result<(Driv
             .ok_or_else(|| unknown("muscle", format!("initial_state.muscles.{name}"), name, muscle_names()))?;
         act[i] = init.activation;
     }
-    let y0 = sinew_dynamics::initial_state(model, &q, &u, &act)
+    let mut y0 = sinew_dynamics::initial_state(model, &q, &u, &act)
         .with_context(|| format!("{}: initial state", path.display()))?;
+    if scenario.initial_state.flex == sinew_scenario::FlexInit::Static {
+        let line = scenario.locate("initial_state.flex").map(|l| format!(":{l}")).unwrap_or_default();
+        let inputs = Inputs { excitations: &exc0, joint_torques: &drive.joint_torques, prescribed: &[] };
+        y0 = sinew_dynamics::linearize::static_flex(model, &y0, inputs)
+            .with_context(|| format!("{}{line}: initial_state.flex: static", path.display()))?;
+    }
     Ok((drive, y0))
 }
 
