@@ -121,6 +121,9 @@ pub struct StationConsts {
     pub lin: LinearRow,
     /// `G(x) = ∫₀ˣ N'N'ᵀ` if the link keeps the shortening of its bent axis.
     pub gram: Option<DMatrix<f64>>,
+    /// `G(x)` vanishes outside its leading `gram_dim × gram_dim` block (the
+    /// dofs of the elements up to `x`).
+    pub gram_dim: usize,
 }
 
 impl StationConsts {
@@ -134,6 +137,7 @@ impl StationConsts {
             bend: link.beam.shape(x),
             lin: link.beam.linear_shape(x),
             gram: link.geometric_stiffening.then(|| link.beam.slope_gram(x)),
+            gram_dim: (2 * (link.beam.shape(x).element() + 1)).min(link.beam.n_dof()),
         }
     }
 }
@@ -189,10 +193,11 @@ pub(crate) fn section_point(model: &Model, sc: &StationConsts, q: &[f64], u: &[f
                     if big { n_vec[e.dof] = e.n } else { n_of[e.dof] = e.n }
                 }
                 let (mut s, mut sd, mut sdd) = (0.0, 0.0, 0.0);
-                for i in 0..nb {
-                    let col = &gs[i * nb..(i + 1) * nb];
+                let gd = sc.gram_dim;
+                for i in 0..gd {
+                    let col = &gs[i * nb..i * nb + gd];
                     let (mut gq, mut gu) = (0.0, 0.0);
-                    for k in 0..nb {
+                    for k in 0..gd {
                         gq += col[k] * qs[k];
                         gu += col[k] * us[k];
                     }
@@ -229,7 +234,6 @@ pub(crate) fn section_point(model: &Model, sc: &StationConsts, q: &[f64], u: &[f
 /// turn (the chain rule of successive rotations; paper §2: the tip body
 /// "rotates by q1 + q3").
 pub(crate) fn apply_section(model: &Model, sc: &StationConsts, q: &[f64], u: &[f64], a: &mut FrameKin, parts: &mut Vec<(usize, Vector3<f64>)>) {
-    let link = &model.flexible[sc.flex];
     let sp = section_point(model, sc, q, u, parts);
     let r = a.rot;
     let c = r * sp.pos;
@@ -241,28 +245,54 @@ pub(crate) fn apply_section(model: &Model, sc: &StationConsts, q: &[f64], u: &[f
     let v_rel = r * sp.vel;
     a.vel += v_rel;
     a.acc_rem += 2.0 * omega_p.cross(&v_rel) + r * sp.acc;
+    let mut rot = SectionRotation { rot: a.rot, omega: a.omega, alpha_rem: a.alpha_rem };
+    section_rotation(model, sc, q, u, &mut rot, parts);
+    for (g, w) in parts.iter() {
+        add_col(&mut a.omega_partial, *g, w);
+    }
+    a.rot = rot.rot;
+    a.omega = rot.omega;
+    a.alpha_rem = rot.alpha_rem;
+}
+
+/// Orientation, angular velocity and remainder angular acceleration of a frame.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SectionRotation {
+    pub rot: Matrix3<f64>,
+    pub omega: Vector3<f64>,
+    pub alpha_rem: Vector3<f64>,
+}
+
+/// Rotate `r` (the carrier's orientation and rates) into the section at `sc`:
+/// `R_s = R Rot(e_n, w') Rot(−e_b, v') Rot(e_a, φ)`, each rotation about an
+/// axis fixed in the previous frame, so `ω += a_k θ̇_k` and `α̃ += ω × a_k θ̇_k`
+/// in turn. `parts` receives the partial angular velocity (world) of every
+/// flex coordinate involved; the carrier's own partials are unchanged.
+pub(crate) fn section_rotation(model: &Model, sc: &StationConsts, q: &[f64], u: &[f64], r: &mut SectionRotation, parts: &mut Vec<(usize, Vector3<f64>)>) {
+    let link = &model.flexible[sc.flex];
+    parts.clear();
     let (ea, eb, en) = (link.axis.into_inner(), link.bending.into_inner(), link.normal());
     let o = link.coord_offset;
-    let rotate = |a: &mut FrameKin, axis_local: Vector3<f64>, base: usize, entries: &mut dyn Iterator<Item = (usize, f64)>| {
-        let axis_n = a.rot * axis_local;
+    let mut rotate = |r: &mut SectionRotation, axis_local: Vector3<f64>, base: usize, entries: &mut dyn Iterator<Item = (usize, f64)>| {
+        let axis_n = r.rot * axis_local;
         let (mut angle, mut rate) = (0.0, 0.0);
         for (dof, dn) in entries {
             let g = base + dof;
-            add_col(&mut a.omega_partial, g, &(axis_n * dn));
+            parts.push((g, axis_n * dn));
             angle += dn * q[g];
             rate += dn * u[g];
         }
         let w_rel = axis_n * rate;
-        a.alpha_rem += a.omega.cross(&w_rel);
-        a.omega += w_rel;
-        a.rot *= Rotation3::from_axis_angle(&Unit::new_unchecked(axis_local), angle).into_inner();
+        r.alpha_rem += r.omega.cross(&w_rel);
+        r.omega += w_rel;
+        r.rot *= Rotation3::from_axis_angle(&Unit::new_unchecked(axis_local), angle).into_inner();
     };
-    rotate(a, en, o + link.bending_offset(0), &mut sc.bend.entries().iter().map(|e| (e.dof, e.dn)));
+    rotate(r, en, o + link.bending_offset(0), &mut sc.bend.entries().iter().map(|e| (e.dof, e.dn)));
     if link.bending_planes == 2 {
-        rotate(a, -eb, o + link.bending_offset(1), &mut sc.bend.entries().iter().map(|e| (e.dof, e.dn)));
+        rotate(r, -eb, o + link.bending_offset(1), &mut sc.bend.entries().iter().map(|e| (e.dof, e.dn)));
     }
     if let Some(t) = link.torsion_offset() {
-        rotate(a, ea, o + t, &mut sc.lin.entries().iter().map(|e| (e.dof, e.n)));
+        rotate(r, ea, o + t, &mut sc.lin.entries().iter().map(|e| (e.dof, e.n)));
     }
 }
 

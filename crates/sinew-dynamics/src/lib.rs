@@ -127,7 +127,7 @@ pub struct Workspace {
     idx: Vec<usize>,
     factor: DMatrix<f64>,
     parts: Vec<(usize, Vector3<f64>)>,
-    scratch: FrameKin,
+    agg: Vec<[Vector3<f64>; 2]>,
     ybuf: Vec<f64>,
 }
 
@@ -281,7 +281,7 @@ impl<'m> Dynamics<'m> {
             idx: Vec::with_capacity(n),
             factor: DMatrix::zeros(n, n),
             parts: Vec::with_capacity(n),
-            scratch: FrameKin::world(n),
+            agg: Vec::new(),
             ybuf: vec![0.0; model.n_states()],
         };
         Dynamics { model, kc: KinConsts::new(model), beams, deps, anchors, anchor_deps, muscle_anchors, contact: None, ws }
@@ -541,36 +541,96 @@ impl<'m> Dynamics<'m> {
                 let bc = &self.beams[f];
                 let o = link.coord_offset;
                 let nf = link.n_dof();
+                let n = ws.mass.nrows();
+                // The beam's Gauss points, summed point by point only where the
+                // point's own flex partials enter; the carrier's speeds see the
+                // points as one deformed rigid cloud: Σ m = m, Σ m r = S,
+                // Σ m (|r|²1 − r rᵀ) = J, Σ F, Σ r × F (+ the sections' inertia).
+                let mut mtot = 0.0;
+                let mut s1 = Vector3::zeros();
+                let mut jm = Matrix3::zeros();
+                let mut ftot = Vector3::zeros();
+                let mut mom = Vector3::zeros();
+                let mut isum = Matrix3::zeros();
+                ws.agg.clear();
+                ws.agg.resize(nf, [Vector3::zeros(); 2]);
                 for (sc, wq) in &bc.points {
                     let sp = kinematics::section_point(m, sc, q, u, &mut ws.parts);
                     let mass = link.mass_per_length * wq;
                     // Beam particle: r = R p, V_i = V + Ω × r + R ∂ṗ/∂u_i.
                     let r = fr.rot * sp.pos;
-                    ws.idx.clear();
-                    ws.idx.extend_from_slice(deps);
-                    for &c in deps {
-                        let v = col(&fr.vel_partial, c) + col(&fr.omega_partial, c).cross(&r);
-                        set_col(&mut ws.vtmp, c, &v);
-                    }
-                    for (gi, v) in &ws.parts {
-                        set_col(&mut ws.vtmp, *gi, &(fr.rot * v));
-                        ws.idx.push(*gi);
-                    }
-                    ws.idx.sort_unstable();
                     let acc = fr.point_remainder(&r, &(fr.rot * sp.vel)) + fr.rot * sp.acc;
                     let force: Vector3<f64> = mass * (g - acc);
+                    mtot += mass;
+                    s1 += mass * r;
+                    jm += mass * (Matrix3::identity() * r.norm_squared() - r * r.transpose());
+                    ftot += force;
+                    mom += r.cross(&force);
+                    ws.idx.clear();
+                    for (gi, v) in &ws.parts {
+                        let wv = fr.rot * v;
+                        set_col(&mut ws.vtmp, *gi, &wv);
+                        ws.idx.push(*gi);
+                        let a = &mut ws.agg[*gi - o];
+                        a[0] += mass * wv;
+                        a[1] += mass * r.cross(&wv);
+                    }
+                    // Own partials (ascending, unique): V_i·V_j m and V_i·F.
                     accumulate(&mut ws.mass, &mut ws.forcing, &ws.vtmp, &ws.idx, mass, &force);
                     if link.rotary_inertia_per_length > 0.0 {
-                        // The section as a thin rigid slice with inertia i_p w about its axis.
-                        ws.scratch.copy_from(fr);
-                        kinematics::apply_section(m, sc, q, u, &mut ws.scratch, &mut ws.parts);
-                        let e = ws.scratch.rot * link.axis.into_inner();
-                        let inertia = link.rotary_inertia_per_length * wq * e * e.transpose();
-                        ws.idx.clear();
-                        ws.idx.extend_from_slice(deps);
-                        ws.idx.extend(o..o + nf);
-                        ws.idx.sort_unstable();
-                        accumulate_rotation(&mut ws.mass, &mut ws.forcing, &mut ws.vtmp, &ws.scratch, &ws.idx, &inertia);
+                        // The section as a thin rigid slice with inertia i_p w about its
+                        // axis e: rank one, I = i e eᵀ.
+                        let mut sr = kinematics::SectionRotation { rot: fr.rot, omega: fr.omega, alpha_rem: fr.alpha_rem };
+                        kinematics::section_rotation(m, sc, q, u, &mut sr, &mut ws.parts);
+                        let e = sr.rot * link.axis.into_inner();
+                        let ip = link.rotary_inertia_per_length * wq;
+                        let inertia = ip * e * e.transpose();
+                        let torque = -(inertia * sr.alpha_rem + sr.omega.cross(&(inertia * sr.omega)));
+                        isum += inertia;
+                        mom += torque;
+                        // Own partial angular velocities W_g (ascending, unique per field;
+                        // merge duplicates of a coordinate if any).
+                        ws.parts.sort_by_key(|p| p.0);
+                        ws.parts.dedup_by(|b, a| {
+                            if a.0 == b.0 {
+                                a.1 += b.1;
+                                true
+                            } else {
+                                false
+                            }
+                        });
+                        let ms = ws.mass.as_mut_slice();
+                        for (k, &(gr, wr)) in ws.parts.iter().enumerate() {
+                            ws.agg[gr - o][1] += inertia * wr;
+                            ws.forcing[gr] += wr.dot(&torque);
+                            let er = ip * e.dot(&wr);
+                            for &(gc, wc) in &ws.parts[k..] {
+                                ms[gr + gc * n] += er * e.dot(&wc);
+                            }
+                        }
+                    }
+                }
+                // Carrier × carrier: Σ m (V_r + Ω_r × r)·(V_c + Ω_c × r) + Ω_rᵀ Σ I Ω_c.
+                let jt = jm + isum;
+                {
+                    let ms = ws.mass.as_mut_slice();
+                    for (a, &rr) in deps.iter().enumerate() {
+                        let (vr, wr) = (col(&fr.vel_partial, rr), col(&fr.omega_partial, rr));
+                        ws.forcing[rr] += vr.dot(&ftot) + wr.dot(&mom);
+                        let wr_s = wr.cross(&s1);
+                        let jwr = jt * wr;
+                        for &cc in &deps[a..] {
+                            let (vc, wc) = (col(&fr.vel_partial, cc), col(&fr.omega_partial, cc));
+                            ms[rr + cc * n] += mtot * vr.dot(&vc) + vr.dot(&wc.cross(&s1)) + vc.dot(&wr_s) + wc.dot(&jwr);
+                        }
+                        // Carrier × own: V_r·Σ m R v_g + Ω_r·Σ (m r × R v_g + I W_g).
+                        for gl in 0..nf {
+                            let [a0, a1] = ws.agg[gl];
+                            let val = vr.dot(&a0) + wr.dot(&a1);
+                            let gc = o + gl;
+                            let (lo, hi) = if rr < gc { (rr, gc) } else { (gc, rr) };
+                            ms[lo + hi * n] += val;
+                        }
                     }
                 }
                 let (kmat, cmat) = (&bc.stiffness, &bc.damping);

@@ -1,6 +1,7 @@
 //! `sinew bench`: speed and accuracy of scenario runs.
 //!
-//! For each scenario: a reference run at rtol 1e-10 / atol 1e-12, then timed
+//! For each scenario: a reference run at rtol 1e-10 / atol 1e-12 (`ref_rtol`,
+//! atol = rtol / 100; or none: the error is then NaN), then timed
 //! runs at each requested tolerance (default: the scenario's own), each
 //! repeated and the median wall time taken. Two figures per tolerance:
 //! - `full`: `sinew run` as a user runs it (CSV rows at the scenario's output
@@ -11,6 +12,12 @@
 //!
 //! The error is the largest difference of any joint coordinate from the
 //! reference over the common output times [rad or m].
+//!
+//! With `rhs_cost > 0`, also the wall time of one right-hand-side evaluation
+//! at the initial state (minimum over batches of `rhs_cost` evaluations).
+//!
+//! The model is loaded as `sinew run` loads it (`crate::run::load`: the
+//! scenario's gravity and payloads applied).
 
 use std::fmt::Write;
 use std::path::Path;
@@ -42,21 +49,47 @@ pub struct BenchRow {
     pub wall_full: f64,
     /// Median wall time of the solver-only run [s].
     pub wall_solver: f64,
-    /// Largest joint-coordinate error against the reference [rad].
+    /// Largest joint-coordinate error against the reference [rad] (NaN: no reference).
     pub max_joint_error: f64,
+    /// Relative tolerance of the reference run (NaN: none).
+    pub reference_rtol: f64,
+    /// Generalized coordinates (joint + flex).
+    pub n_coords: usize,
+    /// Muscles.
+    pub n_muscles: usize,
+    /// State dimension (2 n + 3 m).
+    pub n_states: usize,
+    /// Wall time of one rhs evaluation at the initial state [s] (NaN: not measured).
+    pub rhs_cost: f64,
+}
+
+/// Options of [`bench`] beyond the tolerances.
+#[derive(Debug, Clone, Copy)]
+pub struct BenchOptions {
+    /// Reference relative tolerance (atol = rtol / 100); `None`: no reference run.
+    pub ref_rtol: Option<f64>,
+    /// Evaluations per batch for the rhs-cost measurement; 0: not measured.
+    pub rhs_cost: usize,
+}
+
+impl Default for BenchOptions {
+    fn default() -> Self {
+        BenchOptions { ref_rtol: Some(1e-10), rhs_cost: 0 }
+    }
 }
 
 /// Run the benchmark; returns a printable table and the rows.
-pub fn bench(scenarios: &[&Path], rtols: &[f64], atol_ratio: f64, repeats: usize) -> anyhow::Result<(String, Vec<BenchRow>)> {
+pub fn bench(
+    scenarios: &[&Path],
+    rtols: &[f64],
+    atol_ratio: f64,
+    repeats: usize,
+    options: BenchOptions,
+) -> anyhow::Result<(String, Vec<BenchRow>)> {
     let tmp = std::env::temp_dir().join(format!("sinew-bench-{}", std::process::id()));
     let mut rows = Vec::new();
     for path in scenarios {
-        let scenario = sinew_scenario::load(path)?;
-        let mut model = sinew_model::load(&scenario.model_path)
-            .with_context(|| format!("loading the model named by {}", path.display()))?;
-        if let Some(g) = scenario.gravity {
-            model.gravity = nalgebra::Vector3::from(g);
-        }
+        let (scenario, model) = crate::run::load(path)?;
         let joint_cols: Vec<String> =
             model.joints.iter().filter(|j| j.coord.is_some()).map(|j| format!("{}.q", j.name)).collect();
         let run_with = |sc: &Scenario, dir: &str| -> anyhow::Result<(f64, crate::run::RunReport)> {
@@ -65,11 +98,27 @@ pub fn bench(scenarios: &[&Path], rtols: &[f64], atol_ratio: f64, repeats: usize
             let report = run_loaded(path, sc, &model, &options)?;
             Ok((start.elapsed().as_secs_f64(), report))
         };
-        let mut reference = scenario.clone();
-        reference.integrator.rtol = 1e-10;
-        reference.integrator.atol = 1e-12;
-        run_with(&reference, "reference")?;
-        let ref_q = read_columns(&tmp.join("reference/timeseries.csv"), &joint_cols)?;
+        let ref_q = match options.ref_rtol {
+            Some(r) => {
+                let mut reference = scenario.clone();
+                reference.integrator.rtol = r;
+                reference.integrator.atol = r * 1e-2;
+                let (w, rep) = run_with(&reference, "reference")?;
+                eprintln!(
+                    "{}: reference rtol {r:.0e}: {} steps, {} rhs, {w:.2} s wall",
+                    path.display(),
+                    rep.summary.integrator.stats.accepted_steps,
+                    rep.summary.integrator.stats.rhs_evaluations
+                );
+                Some(read_columns(&tmp.join("reference/timeseries.csv"), &joint_cols)?)
+            }
+            None => None,
+        };
+        let rhs_cost = if options.rhs_cost > 0 {
+            crate::run::rhs_cost(path, &scenario, &model, options.rhs_cost, 7)?
+        } else {
+            f64::NAN
+        };
         let tolerances: Vec<f64> = if rtols.is_empty() { vec![scenario.integrator.rtol] } else { rtols.to_vec() };
         for &rtol in &tolerances {
             let mut sc = scenario.clone();
@@ -91,11 +140,16 @@ pub fn bench(scenarios: &[&Path], rtols: &[f64], atol_ratio: f64, repeats: usize
             }
             let report = last.expect("at least one repeat");
             let q = read_columns(&tmp.join("full/timeseries.csv"), &joint_cols)?;
-            let err = q
-                .iter()
-                .zip(&ref_q)
-                .flat_map(|(a, b)| a.iter().zip(b).map(|(x, y)| (x - y).abs()))
-                .fold(0.0, f64::max);
+            let err = match &ref_q {
+                Some(ref_q) => {
+                    anyhow::ensure!(q.len() == ref_q.len(), "run and reference have different row counts");
+                    q.iter()
+                        .zip(ref_q)
+                        .flat_map(|(a, b)| a.iter().zip(b).map(|(x, y)| (x - y).abs()))
+                        .fold(0.0, f64::max)
+                }
+                None => f64::NAN,
+            };
             rows.push(BenchRow {
                 scenario: path.display().to_string(),
                 method: report.summary.integrator.method.clone(),
@@ -107,6 +161,11 @@ pub fn bench(scenarios: &[&Path], rtols: &[f64], atol_ratio: f64, repeats: usize
                 wall_full: median(&mut full),
                 wall_solver: median(&mut solver),
                 max_joint_error: err,
+                reference_rtol: options.ref_rtol.unwrap_or(f64::NAN),
+                n_coords: model.n_coords,
+                n_muscles: model.muscles.len(),
+                n_states: model.n_states(),
+                rhs_cost,
             });
         }
     }
@@ -114,13 +173,14 @@ pub fn bench(scenarios: &[&Path], rtols: &[f64], atol_ratio: f64, repeats: usize
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{:<34} {:>6} {:>8} {:>8} {:>7} {:>7} {:>10} {:>10} {:>10} {:>10} {:>11}",
-        "scenario", "method", "rtol", "atol", "steps", "rhs", "full [ms]", "full RTF", "solver[ms]", "solver RTF", "err [rad]"
+        "{:<34} {:>6} {:>8} {:>8} {:>7} {:>7} {:>10} {:>10} {:>10} {:>10} {:>11} {:>4} {:>4} {:>10}",
+        "scenario", "method", "rtol", "atol", "steps", "rhs", "full [ms]", "full RTF", "solver[ms]", "solver RTF", "err [rad]",
+        "n", "m", "rhs [us]"
     );
     for r in &rows {
         let _ = writeln!(
             s,
-            "{:<34} {:>6} {:>8.0e} {:>8.0e} {:>7} {:>7} {:>10.2} {:>10.0} {:>10.2} {:>10.0} {:>11.2e}",
+            "{:<34} {:>6} {:>8.0e} {:>8.0e} {:>7} {:>7} {:>10.2} {:>10.1} {:>10.2} {:>10.1} {:>11.2e} {:>4} {:>4} {:>10.2}",
             r.scenario,
             r.method,
             r.rtol,
@@ -131,7 +191,10 @@ pub fn bench(scenarios: &[&Path], rtols: &[f64], atol_ratio: f64, repeats: usize
             r.duration / r.wall_full,
             r.wall_solver * 1e3,
             r.duration / r.wall_solver,
-            r.max_joint_error
+            r.max_joint_error,
+            r.n_coords,
+            r.n_muscles,
+            r.rhs_cost * 1e6
         );
     }
     Ok((s, rows))

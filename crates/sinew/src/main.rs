@@ -72,6 +72,12 @@ enum Command {
         /// Also write the rows as JSON to this file.
         #[arg(long)]
         json: Option<PathBuf>,
+        /// Relative tolerance of the reference run (atol = rtol / 100); 0: no reference (error NaN).
+        #[arg(long, default_value_t = 1e-10)]
+        ref_rtol: f64,
+        /// Also time this many rhs evaluations at the initial state (per batch, best of 7); 0: off.
+        #[arg(long, default_value_t = 0)]
+        rhs_cost: usize,
     },
     /// Natural frequencies, damping ratios and mode shapes of the linearized system (docs/modes.md).
     Modes {
@@ -127,9 +133,10 @@ fn main() -> ExitCode {
                 sinew::live::run_scenario_published(&scenario, &options, live).map(|(report, _)| say(&report.describe()))
             }
         }
-        Command::Bench { scenarios, rtol, atol_ratio, repeats, json } => {
+        Command::Bench { scenarios, rtol, atol_ratio, repeats, json, ref_rtol, rhs_cost } => {
             let paths: Vec<&std::path::Path> = scenarios.iter().map(|p| p.as_path()).collect();
-            sinew::bench::bench(&paths, &rtol, atol_ratio, repeats).and_then(|(table, rows)| {
+            let options = sinew::bench::BenchOptions { ref_rtol: (ref_rtol > 0.0).then_some(ref_rtol), rhs_cost };
+            sinew::bench::bench(&paths, &rtol, atol_ratio, repeats, options).and_then(|(table, rows)| {
                 say(&table);
                 if let Some(j) = json {
                     std::fs::write(&j, serde_json::to_string_pretty(&rows)? + "\n")?;

@@ -361,6 +361,36 @@ fn bind(path: &Path, scenario: &Scenario, model: &Model) -> anyhow::Result<(Driv
     Ok((drive, y0))
 }
 
+/// Cost of one evaluation of the ODE right-hand side (all stages of
+/// `Dynamics::derivatives`, with the scenario's excitations and drives) at the
+/// scenario's initial state, on this thread: the minimum over `batches` batches
+/// of `n` evaluations, per evaluation [s]. For `sinew bench --rhs-cost`.
+pub fn rhs_cost(path: &Path, scenario: &Scenario, model: &Model, n: usize, batches: usize) -> anyhow::Result<f64> {
+    let (drive, y0) = bind(path, scenario, model)?;
+    let dynamics = if scenario.environment.is_empty() {
+        Dynamics::new(model)
+    } else {
+        Dynamics::with_environment(model, scenario.environment.clone())
+            .with_context(|| format!("{}: environment: the contact world could not be built", path.display()))?
+    };
+    let mut system = System { dynamics, drive: &drive, exc: vec![0.0; model.muscles.len()], prescribed: Vec::new() };
+    let mut dydt = vec![0.0; y0.len()];
+    // Warm up (first-touch allocations, caches).
+    for _ in 0..n.clamp(1, 100) {
+        system.rhs(0.0, &y0, &mut dydt).map_err(|e| anyhow::anyhow!("rhs at the initial state: {}", e.message))?;
+    }
+    let mut best = f64::INFINITY;
+    for _ in 0..batches.max(1) {
+        let start = Instant::now();
+        for _ in 0..n.max(1) {
+            system.rhs(0.0, std::hint::black_box(&y0), &mut dydt).map_err(|e| anyhow::anyhow!("rhs at the initial state: {}", e.message))?;
+            std::hint::black_box(&dydt);
+        }
+        best = best.min(start.elapsed().as_secs_f64() / n.max(1) as f64);
+    }
+    Ok(best)
+}
+
 /// Run a loaded scenario (the model may have been adjusted, e.g. gravity).
 pub fn run_loaded(path: &Path, scenario: &Scenario, model: &Model, options: &RunOptions) -> anyhow::Result<RunReport> {
     run_with_sink(path, scenario, model, options, None)
