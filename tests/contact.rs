@@ -375,7 +375,7 @@ fn block_on_slope_creeps_below_friction_angle_and_slides_above() {
         let delta = (f_n / k).powf(1.0 / n);
         let y0 = state(&[r - delta, 0.0], &[0.0, 0.0]);
         let t_end = if tan_theta < p.static_friction { 2.0 } else { 1.0 };
-        let s = simulate(&model, &[slope.clone()], &y0, &grid(t_end, 1e-3), 1e-9, 1e-12, 1e-3);
+        let s = simulate(&model, std::slice::from_ref(&slope), &y0, &grid(t_end, 1e-3), 1e-9, 1e-12, 1e-3);
         let last = s.last().unwrap();
         let c = &last.contacts[0];
         let normal = Vector3::new(theta.sin(), 0.0, theta.cos());

@@ -137,9 +137,9 @@ fn model_joint_torques_are_the_stop_law_with_the_yaml_parameters() {
         let y = [q[0], q[1], u[0], u[1]];
         d.derivatives(&y, Inputs::default(), &mut dy).unwrap();
         let want = [law_force(2e4, 1.5, 0.3, q[0], u[0], -0.4, 1.3), law_force(2e4, 1.5, 0.3, q[1], u[1], -0.05, 0.02)];
-        for c in 0..2 {
+        for (c, w) in want.iter().enumerate() {
             let got = d.ws.joint_torque[c];
-            assert!((got - want[c]).abs() <= 1e-12 * want[c].abs().max(1.0), "q {q:?} u {u:?} coordinate {c}: {got} vs {}", want[c]);
+            assert!((got - w).abs() <= 1e-12 * w.abs().max(1.0), "q {q:?} u {u:?} coordinate {c}: {got} vs {w}");
         }
         // The stored energy of the stop, k δⁿ⁺¹/(n+1).
         let e = d.energy(&y).unwrap();

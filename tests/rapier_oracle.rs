@@ -216,7 +216,7 @@ impl RapierArm {
         let lids: Vec<usize> = joints.iter().map(|&h| world.multibody_joints.get(h).expect("joint").1).collect();
         let (mb, _) = world.multibody_joints.get_mut(joints[0]).expect("joint");
         mb.damping_mut().fill(damping);
-        let mut disp = vec![0.0 as Real; mb.ndofs()];
+        let mut disp = vec![Real::default(); mb.ndofs()];
         for (&lid, &q) in lids.iter().zip(q0) {
             disp[mb.link(lid).expect("link").assembly_id()] = q as Real;
         }

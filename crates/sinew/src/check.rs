@@ -50,17 +50,55 @@ pub fn check_model(path: &Path) -> anyhow::Result<String> {
             l.surface_distance,
             l.damping
         );
+        let mut extra = vec![format!("{} bending plane(s)", l.bending_planes)];
+        if l.bending_planes == 2 {
+            extra.push(format!("EI_2 = {:.4} N m^2", l.ei_plane(1)));
+        }
+        if let Some(t) = l.torsion {
+            extra.push(format!("twist GJ = {:.4} N m^2, i_p = {} kg m", t.gj, l.rotary_inertia_per_length));
+        } else if l.rotary_inertia_per_length > 0.0 {
+            extra.push(format!("section inertia i_p = {} kg m", l.rotary_inertia_per_length));
+        }
+        if let Some(a) = l.axial {
+            extra.push(format!("stretch EA = {:.4e} N", a.ea));
+        }
+        if l.stiffness_damping > 0.0 {
+            extra.push(format!("Rayleigh beta = {} s", l.stiffness_damping));
+        }
+        extra.push(format!("geometric stiffening {}", if l.geometric_stiffening { "on" } else { "off" }));
+        extra.push(format!("{} coordinates", l.n_dof()));
+        let _ = writeln!(s, "    {}", extra.join(", "));
+    }
+    match &model.joint_limits {
+        Some(law) => {
+            let _ = writeln!(
+                s,
+                "  joint limits enforced: k = {}, n = {}, c = {} (URDF <limit> of {} joint(s))",
+                law.stiffness,
+                law.exponent,
+                law.dissipation,
+                model.joints.iter().filter(|j| j.coord.is_some() && j.limits.is_some()).count()
+            );
+        }
+        None => {
+            let _ = writeln!(s, "  joint limits not enforced (joint_limits.enforce: false)");
+        }
     }
     for m in &model.muscles {
-        let joints: Vec<&str> = m.moment_arms.iter().map(|(j, _)| model.joints[*j].name.as_str()).collect();
+        let path = if m.path_points.is_empty() {
+            let joints: Vec<&str> = m.moment_arms.iter().map(|(j, _)| model.joints[*j].name.as_str()).collect();
+            format!("crosses {}", joints.join(", "))
+        } else {
+            let bodies: Vec<&str> = m.path_points.iter().map(|p| model.bodies[p.body].name.as_str()).collect();
+            format!("geometric path through {} ({} points)", bodies.join(" > "), bodies.len())
+        };
         let _ = writeln!(
             s,
-            "  muscle {}: F_o = {} N, l_o = {} m, l_ts = {} m, crosses {}",
+            "  muscle {}: F_o = {} N, l_o = {} m, l_ts = {} m, {path}",
             m.name,
             m.mtu.max_isometric_force,
             m.mtu.optimal_fiber_length,
             m.mtu.tendon.slack_length,
-            joints.join(", ")
         );
     }
     for p in &model.passive_moments {
