@@ -169,14 +169,22 @@ pub fn run_scenario_published(path: &Path, options: &RunOptions, live: LiveOptio
 }
 
 /// The run id given, or the only live run (for consumers started without one).
-pub fn pick_run(id: Option<String>) -> anyhow::Result<String> {
+pub fn pick_run(id: Option<String>, wait: std::time::Duration) -> anyhow::Result<String> {
     if let Some(id) = id {
         return Ok(id);
     }
-    let alive: Vec<_> = sinew_live::list_runs()?.into_iter().filter(|r| r.alive).collect();
+    // No id: wait up to `wait` for a run to appear (a consumer started first).
+    let deadline = std::time::Instant::now() + wait;
+    let alive = loop {
+        let alive: Vec<_> = sinew_live::list_runs()?.into_iter().filter(|r| r.alive).collect();
+        if !alive.is_empty() || std::time::Instant::now() >= deadline {
+            break alive;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    };
     match alive.as_slice() {
         [one] => Ok(one.run_id.clone()),
-        [] => anyhow::bail!("no running simulation; give a run id"),
+        [] => anyhow::bail!("no running simulation appeared within {:.1} s; give a run id", wait.as_secs_f64()),
         many => anyhow::bail!(
             "{} running simulations ({}); give a run id",
             many.len(),

@@ -46,7 +46,7 @@ fn main() -> ExitCode {
 
 
 fn record(cli: Cli) -> anyhow::Result<ExitCode> {
-    let id = sinew::live::pick_run(cli.run_id)?;
+    let id = sinew::live::pick_run(cli.run_id, Duration::from_secs_f64(cli.wait.max(0.0)))?;
     let mut run = Run::open_wait(&id, Duration::from_secs_f64(cli.wait.max(0.0)))?;
     let desc = run.description().clone();
     if desc.publish_interval > desc.output_interval * (1.0 + 1e-9) {

@@ -106,7 +106,7 @@ fn share(bone: f64, mtu: f64) -> f64 {
 }
 
 fn monitor(cli: Cli) -> anyhow::Result<ExitCode> {
-    let id = sinew::live::pick_run(cli.run_id)?;
+    let id = sinew::live::pick_run(cli.run_id, Duration::from_secs_f64(cli.wait.max(0.0)))?;
     let mut run = Run::open_wait(&id, Duration::from_secs_f64(cli.wait.max(0.0)))?;
     let desc = run.description().clone();
     let col = |n: &str| desc.layout.column(n);
