@@ -2,10 +2,14 @@
 # distal radius fractures. The thorax, carrying the effective body mass that
 # loads the arm (10 kg, models/arm_shoulder), drops freely (trunk joint) with
 # the arm reaching forward and down (shoulder flexion 0.5 rad, elbow almost
-# straight at 0.15 rad) and the hand 5 mm above the ground at 2.0 m/s, a
+# straight at 0.15 rad) and the hand ≈ 4 mm above the ground (5 mm from the
+# undeformed posture, less after the static deflection) at 2.0 m/s, a
 # typical hand impact speed of a fall from standing (MODELLING CHOICE,
 # uncertain: reported 2–3 m/s). The arm muscles are pre-activated as before a
-# fall. Outputs: the peak forearm (radius) strain, where and when, against the
+# fall. The bones start statically deflected under gravity and the muscles
+# (`flex: static`, joints held), as for an arm held out before the impact — a
+# MODELLING CHOICE: a body in pure free fall would not load them by gravity.
+# Outputs: the peak forearm (radius) strain, where and when, against the
 # bone's yield strain (summary.json `peak_strain`, `yield_exceeded`).
 description: >-
   Fall onto the outstretched hand at 2 m/s: hand-ground impact, peak radius

@@ -1,7 +1,7 @@
 # Reaching forward while holding a 2 kg load (issue 3 §5).
 # The shoulder flexes from the hanging arm to 1.2 rad (69°) along a minimum-jerk
-# path (kinematic driving, Flash & Hogan 1985); the elbow is free and held by
-# co-contracting elbow flexors and triceps against the load; the trunk,
+# path (kinematic driving, Flash & Hogan 1985); the elbow is free and held near
+# 1.1 rad by co-contracting elbow flexors and triceps against the load; the trunk,
 # shoulder abduction/rotation and pronation are held still (driven at rest).
 # Outputs: motion, bone strain along humerus and forearm, the drive torque the
 # shoulder needs (<joint>.drive_force), the strain-energy split.
@@ -25,15 +25,17 @@ drives:
   shoulder_rotation: { kind: constant_velocity, from: 0.0, rate: 0.0 }
   radioulnar: { kind: constant_velocity, from: 0.0, rate: 0.0 }
 excitations:
-  # Co-contraction: net flexor torque ≈ 8 N m at a horizontal forearm (2 kg at
-  # 0.3 m plus the forearm), flexor moment arms ≈ 40 mm (Pigeon 1996 at 90°).
-  BIClong: { constant: 0.12 }
-  BICshort: { constant: 0.12 }
-  BRA: { constant: 0.12 }
-  BRD: { constant: 0.10 }
-  TRIlong: { constant: 0.08 }
-  TRIlat: { constant: 0.08 }
-  TRImed: { constant: 0.08 }
+  # Open-loop co-contraction that holds the elbow at 1.0–1.13 rad through the
+  # whole reach (tuned by a scan: flexors 0.04–0.12 × extensors 0.05–0.10; with
+  # flexors at 0.075 the elbow extends to 0.36 rad, at 0.12 it flexes to the
+  # 2.27 rad stop — constant excitation has no feedback, so the window is narrow).
+  BIClong: { constant: 0.08 }
+  BICshort: { constant: 0.08 }
+  BRA: { constant: 0.08 }
+  BRD: { constant: 0.08 }
+  TRIlong: { constant: 0.05 }
+  TRIlat: { constant: 0.05 }
+  TRImed: { constant: 0.05 }
 integrator:
   method: bdf
   rtol: 1.0e-4

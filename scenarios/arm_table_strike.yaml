@@ -2,7 +2,7 @@
 # From rest with the arm raised forward (shoulder flexion 1.0 rad, elbow 0.9 rad),
 # maximal excitation of the shoulder extensors (posterior deltoid, latissimus)
 # swings the arm down; the hand hits a table whose top is 0.30 m below the
-# shoulder. The contact (Hunt–Crossley, docs/contact.md) loads the hand, and
+# shoulder (at t ≈ 0.127 s, peak ≈ 0.9 kN, then a small second bounce). The contact (Hunt–Crossley, docs/contact.md) loads the hand, and
 # through the wrist the forearm and humerus bend: contacts.csv has the impact,
 # the strain along both bones shows it. Trunk, shoulder abduction/rotation and
 # pronation are held (driven at rest); shoulder flexion and elbow are free.
@@ -33,7 +33,7 @@ environment:
   - name: table
     # Top face at z = -0.30 m (world), under the swinging hand.
     shape: { type: box, half_extents: [0.3, 0.3, 0.02] }   # m
-    position: [0.5, -0.17, -0.32]                          # m
+    position: [0.62, -0.17, -0.32]                         # m: near edge at x = 0.32, clear of the forearm
     rpy: [0.0, 0.0, 0.0]
     contact:
       stiffness: 1.0e6          # N/m^1.5, MODELLING CHOICE: hand soft tissue on a hard table top

@@ -45,7 +45,8 @@ flexible_links:
     stiffness_damping: 2.0e-4     # s, MODELLING CHOICE: Rayleigh (stiffness-proportional) bending damping β,
                                   #   ζ_k = β ω_k / 2: +1.8 % at the first mode, overdamped element modes
                                   #   (> 10⁴ rad/s) that are numerical, not physiological; without it the
-                                  #   via-point muscle loads ring those modes and the integrator needs ~6× more steps
+                                  #   via-point muscle loads ring those modes and the integrator needs ~6× (trial run, 0.3 s)
+                                  #   to ~50× (arm_reach_load: 112 k vs 2.2 k steps) more steps
     yield_strain: 0.008           # -, cortical bone tensile yield 0.7–0.8 % (bone, uncertain)
 
   - link: forearm                 # radius + ulna as one beam, clamped at the radial head; hand split off

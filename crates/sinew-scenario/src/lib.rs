@@ -141,10 +141,10 @@ pub enum FlexInit {
     /// Undeformed and at rest (all flex coordinates and speeds 0).
     #[default]
     Zero,
-    /// Reserved: at rest in the static deflection under the initial loads.
-    /// Parsed, but a runner that does not implement it must refuse it (with
-    /// [`Scenario::locate`]`("initial_state.flex")` for the line), never fall
-    /// back to `Zero` silently.
+    /// At rest in the static deflection under the initial loads (gravity,
+    /// muscles at their initial activation, payloads, extra joint torques),
+    /// joints held at their initial coordinates
+    /// (`sinew_dynamics::linearize::static_flex`).
     Static,
 }
 

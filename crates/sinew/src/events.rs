@@ -103,7 +103,7 @@ impl ContactEvents {
         self.last_t = t;
     }
 
-    /// All episodes, closed ones first in order of their end, then the open ones.
+    /// All episodes, in order of their start (then shape name).
     pub fn finish(mut self) -> Vec<ContactEvent> {
         let mut out = std::mem::take(&mut self.done);
         for (e, _, _) in self.open.into_iter().flatten() {

@@ -87,13 +87,6 @@ pub fn scenario_configuration(path: &Path, scenario: &Scenario, model: &Model) -
         q[c] = init.q;
         u[c] = init.s;
     }
-    if scenario.initial_state.flex == sinew_scenario::FlexInit::Static {
-        let line = scenario.locate("initial_state.flex").map(|l| format!(":{l}")).unwrap_or_default();
-        anyhow::bail!(
-            "{}{line}: initial_state.flex: expected `zero` (`static` is reserved and not implemented yet), found `static`",
-            path.display()
-        );
-    }
     let mut driven = Vec::new();
     for d in &scenario.drives {
         let c = coord_of(&d.joint, format!("drives.{}", d.joint))?;
@@ -109,7 +102,14 @@ pub fn scenario_configuration(path: &Path, scenario: &Scenario, model: &Model) -
             .ok_or_else(|| unknown("muscle", format!("initial_state.muscles.{name}"), name, muscle_names()))?;
         act[i] = init.activation;
     }
-    let y0 = sinew_dynamics::initial_state(model, &q, &u, &act).with_context(|| format!("{}: initial state", path.display()))?;
+    let mut y0 = sinew_dynamics::initial_state(model, &q, &u, &act).with_context(|| format!("{}: initial state", path.display()))?;
+    if scenario.initial_state.flex == sinew_scenario::FlexInit::Static {
+        // As the runner: the bones statically deflected under the initial loads.
+        let line = scenario.locate("initial_state.flex").map(|l| format!(":{l}")).unwrap_or_default();
+        let inputs = sinew_dynamics::Inputs { excitations: &exc0, joint_torques: &joint_torques, prescribed: &[] };
+        y0 = sinew_dynamics::linearize::static_flex(model, &y0, inputs)
+            .with_context(|| format!("{}{line}: initial_state.flex: static", path.display()))?;
+    }
     Ok(Configuration {
         y0,
         joint_torques,

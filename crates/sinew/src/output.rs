@@ -202,6 +202,23 @@ pub fn stations(length: f64, n: usize) -> Vec<f64> {
     (0..n).map(|i| length * i as f64 / (n - 1) as f64).collect()
 }
 
+/// Unit of a `timeseries.csv` column of `model`: as [`column_unit`], with a
+/// prismatic joint's coordinate, speed and generalized forces in m, m/s, N.
+pub fn column_unit_in(model: &Model, name: &str) -> &'static str {
+    if let Some((joint, last)) = name.rsplit_once('.')
+        && let Some(j) = model.joint_id(joint)
+        && model.joints[j].kind == sinew_model::JointKind::Prismatic
+    {
+        match last {
+            "q" => return "m",
+            "s" => return "m/s",
+            "torque" | "drive_force" => return "N",
+            _ => {}
+        }
+    }
+    column_unit(name)
+}
+
 /// Unit of a `timeseries.csv` column, from its name (see `docs/outputs.md`).
 /// Joint coordinates are taken as revolute (`rad`); prismatic joints would be `m`.
 pub fn column_unit(name: &str) -> &'static str {

@@ -14,7 +14,7 @@ pub use sinew_live::{Layout, LinkInfo};
 /// The [`Layout`] of `model`'s samples with `n_stations` profile stations per link.
 pub fn layout_of(model: &Model, n_stations: usize, contact_shapes: &[String], driven: &[String]) -> Layout {
     let header = output::timeseries_header(model, contact_shapes, driven);
-    let units = header.iter().map(|h| output::column_unit(h).to_string()).collect();
+    let units = header.iter().map(|h| output::column_unit_in(model, h).to_string()).collect();
     Layout {
         header,
         units,
