@@ -12,7 +12,8 @@ squares) of rhs cost and steps against the number of coordinates n and the
 number of muscles m. Standard library only.
 
   tools/bench_arm_scaling.py [--rtol 1e-4] [--repeats 3] [--elements 1,2,4,8,16]
-                             [--muscles 0,3,6,12] [--json out.json] [--no-build]
+                             [--muscles 0,3,6,12] [--driven-muscles 0,3,6,12]
+                             [--rhs-cost 1000] [--json out.json] [--no-build]
 """
 import argparse
 import json
@@ -62,9 +63,13 @@ def model_variant(text, elements, keep):
     return "".join(head + kept + tail)
 
 
-def scenario_variant(text, model_rel, removed):
+def scenario_variant(text, model_rel, removed, drive_elbow=False):
     text, k = re.subn(r"(?m)^model:.*$", f"model: {model_rel}", text)
     assert k == 1
+    if drive_elbow:
+        # Hold the elbow at its initial 1.0 rad by a drive: the same motion whatever the muscles.
+        text, k = re.subn(r"(?m)^drives:\n", "drives:\n  elbow: { kind: constant_velocity, from: 1.0, rate: 0.0 }\n", text)
+        assert k == 1
     for name in removed:
         text = re.sub(rf"(?m)^\s+{re.escape(name)}:\s*\{{.*\n", "", text)
     return text
@@ -85,9 +90,11 @@ def main():
     ap.add_argument("--rtol", default="1e-4")
     ap.add_argument("--atol-ratio", default="0.1")
     ap.add_argument("--repeats", default="3")
-    ap.add_argument("--rhs-cost", default="100")
+    ap.add_argument("--rhs-cost", default="1000")
     ap.add_argument("--elements", default="1,2,4,8,16")
     ap.add_argument("--muscles", default="0,3,6,12")
+    ap.add_argument("--driven-muscles", default="0,3,6,12",
+                    help="muscle counts of the variants with the elbow driven too (same motion for every m); empty: none")
     ap.add_argument("--json")
     ap.add_argument("--no-build", action="store_true")
     a = ap.parse_args()
@@ -101,11 +108,12 @@ def main():
         pin = ["taskset", "-c", "0"] if shutil.which("taskset") else []
         model_text = open(os.path.join(MODEL_DIR, "arm_shoulder.yaml")).read()
         scen_text = open(SCENARIO).read()
-        variants = [("elements", int(e), 12) for e in a.elements.split(",")]
-        variants += [("muscles", 4, int(m)) for m in a.muscles.split(",")]
+        variants = [("elements", int(e), 12) for e in a.elements.split(",") if e]
+        variants += [("muscles", 4, int(m)) for m in a.muscles.split(",") if m]
+        variants += [("driven", 4, int(m)) for m in a.driven_muscles.split(",") if m]
         rows = []
         for kind, e, m in variants:
-            name = f"e{e}_m{m}"
+            name = f"{kind}_e{e}_m{m}"
             d = os.path.join(tmp, name)
             if not os.path.exists(d):
                 os.makedirs(os.path.join(d, "model"))
@@ -117,7 +125,7 @@ def main():
                 with open(os.path.join(d, "model", "arm_shoulder.yaml"), "w") as f:
                     f.write(model_variant(model_text, e, keep))
                 with open(os.path.join(d, "scenario.yaml"), "w") as f:
-                    f.write(scenario_variant(scen_text, "model/arm_shoulder.yaml", removed))
+                    f.write(scenario_variant(scen_text, "model/arm_shoulder.yaml", removed, kind == "driven"))
             out = os.path.join(d, "bench.json")
             load = open("/proc/loadavg").read().split()[0]
             cmd = pin + [binary, "bench", os.path.join(d, "scenario.yaml"), "--rtol", a.rtol,
@@ -148,7 +156,6 @@ def main():
                   f"{r['rhs_cost'] * r['rhs_evaluations'] / ws:.0%} |")
         print()
         el = [r for r in ok if r["kind"] == "elements"]
-        mu = [r for r in ok if r["kind"] == "muscles"]
         if el:
             n = [r["n_coords"] for r in el]
             print(f"vs n (elements {[r['elements'] for r in el]}, n {n}): slope rhs cost {fit(n, [r['rhs_cost'] for r in el]):.2f}, "
@@ -159,10 +166,13 @@ def main():
                 n2 = [r["n_coords"] for r in big]
                 print(f"  E >= 4 only: slope rhs cost {fit(n2, [r['rhs_cost'] for r in big]):.2f}, "
                       f"steps {fit(n2, [r['steps'] for r in big]):.2f}, solver wall {fit(n2, [r['wall_solver'] for r in big]):.2f}")
-        if mu:
+        for kind in ("muscles", "driven"):
+            mu = [r for r in ok if r["kind"] == kind]
+            if not mu:
+                continue
             m1 = [r for r in mu if r["muscles"] > 0]
             ms = [r["muscles"] for r in m1]
-            print(f"vs m (muscles {ms}): slope rhs cost {fit(ms, [r['rhs_cost'] for r in m1]):.2f}, "
+            print(f"vs m, {kind} (muscles {ms}): slope rhs cost {fit(ms, [r['rhs_cost'] for r in m1]):.2f}, "
                   f"steps {fit(ms, [r['steps'] for r in m1]):.2f}, solver wall {fit(ms, [r['wall_solver'] for r in m1]):.2f}")
             base = next((r for r in mu if r["muscles"] == 0), None)
             if base and m1:
