@@ -416,6 +416,35 @@ impl<'m> Dynamics<'m> {
         if a.station.is_some() { &self.ws.anchor_frames[i] } else { &self.ws.frames[a.body] }
     }
 
+    /// Musculotendon length of muscle `i` at `q`, after stage 1 for a
+    /// geometric path: `l_mt(0) − Σ_j ∫_0^{q_j} r_j` or `Σ_k |p_{k+1} − p_k|` [m].
+    fn path_length(&self, i: usize, q: &[f64]) -> f64 {
+        let ids = &self.muscle_anchors[i];
+        if ids.is_empty() {
+            polynomial_length(self.model, i, q)
+        } else {
+            ids.windows(2).map(|w| (self.anchor_position(w[1]) - self.anchor_position(w[0])).norm()).sum()
+        }
+    }
+
+    /// The point forces of muscle `i`'s geometric path at tension `ft`: at
+    /// every via point `F_t (ê_k − ê_{k−1})`, with `ê_k` the unit vector to
+    /// the next point (each point pulled toward its neighbours).
+    fn path_forces(&self, i: usize, ft: f64) -> Vec<(usize, Vector3<f64>)> {
+        let ids = &self.muscle_anchors[i];
+        let mut prev = Vector3::zeros();
+        let mut out = Vec::with_capacity(ids.len());
+        for (k, &a) in ids.iter().enumerate() {
+            let next = match ids.get(k + 1) {
+                Some(&b) => (self.anchor_position(b) - self.anchor_position(a)).try_normalize(0.0).unwrap_or_else(Vector3::zeros),
+                None => Vector3::zeros(),
+            };
+            out.push((a, ft * (next - prev)));
+            prev = next;
+        }
+        out
+    }
+
     /// World position of anchor `i` (after stage 1) [m].
     pub fn anchor_position(&self, i: usize) -> Vector3<f64> {
         let f = self.anchor_frame(i);
@@ -443,18 +472,8 @@ impl<'m> Dynamics<'m> {
         }
         let mut result = Ok(());
         for (i, mu) in m.muscles.iter().enumerate() {
-            let ids = &self.muscle_anchors[i];
-            let l_mt = if ids.is_empty() {
-                let mut l = mu.length_at_zero;
-                for (j, arm) in &mu.moment_arms {
-                    if let Some(c) = m.joints[*j].coord {
-                        l -= arm.integral(q[c]);
-                    }
-                }
-                l
-            } else {
-                ids.windows(2).map(|w| (self.anchor_position(w[1]) - self.anchor_position(w[0])).norm()).sum()
-            };
+            let geometric = !self.muscle_anchors[i].is_empty();
+            let l_mt = self.path_length(i, q);
             let exc = inputs.excitations.get(i).copied().unwrap_or(0.0);
             let state = [ms[3 * i], ms[3 * i + 1], ms[3 * i + 2]];
             let (rates, out) = match mu.mtu.derivatives(exc, state, l_mt) {
@@ -465,22 +484,15 @@ impl<'m> Dynamics<'m> {
                 }
             };
             let ft = out.tendon_force;
-            if ids.is_empty() {
+            if !geometric {
                 for (j, arm) in &mu.moment_arms {
                     if let Some(c) = m.joints[*j].coord {
                         tau[c] += arm.moment_arm(q[c]) * ft;
                     }
                 }
             } else if ft != 0.0 {
-                let mut prev = Vector3::zeros();
-                for (k, &a) in ids.iter().enumerate() {
-                    let next = match ids.get(k + 1) {
-                        Some(&b) => (self.anchor_position(b) - self.anchor_position(a)).try_normalize(0.0).unwrap_or_else(Vector3::zeros),
-                        None => Vector3::zeros(),
-                    };
-                    let f = ft * (next - prev);
+                for (a, f) in self.path_forces(i, ft) {
                     apply_point_force(self.anchor_frame(a), &self.anchor_deps[a], &self.anchor_position(a), &f, gf.as_mut_slice());
-                    prev = next;
                 }
             }
             self.ws.muscle_length[i] = l_mt;
@@ -798,22 +810,12 @@ impl<'m> Dynamics<'m> {
             }
         }
         // External point loads (muscle paths) on anchors: subtract, they are not the parent's.
-        for (i, mu) in m.muscles.iter().enumerate() {
-            let ids = &self.muscle_anchors[i];
-            if ids.is_empty() {
+        for i in 0..m.muscles.len() {
+            if self.muscle_anchors[i].is_empty() {
                 continue;
             }
-            let ft = self.ws.muscles[i].tendon_force;
-            let mut prev = Vector3::zeros();
-            for (k, &a) in ids.iter().enumerate() {
-                let next = match ids.get(k + 1) {
-                    Some(&b) => (self.anchor_position(b) - self.anchor_position(a)).try_normalize(0.0).unwrap_or_else(Vector3::zeros),
-                    None => Vector3::zeros(),
-                };
-                let f = ft * (next - prev);
-                let _ = mu;
+            for (a, f) in self.path_forces(i, self.ws.muscles[i].tendon_force) {
                 load(&mut out, &ancestors(self.anchors[a].body), self.anchor_position(a), -f, Vector3::zeros());
-                prev = next;
             }
         }
         if let Some(set) = &self.contact {
@@ -997,10 +999,15 @@ fn dependencies(model: &Model) -> Vec<Vec<usize>> {
 /// geometric path `Σ_k |p_{k+1} − p_k|` (then this runs the kinematics; use
 /// [`muscle_lengths`] for all muscles at once).
 pub fn musculotendon_length(model: &Model, i: usize, q: &[f64]) -> f64 {
-    let mu = &model.muscles[i];
-    if !mu.path_points.is_empty() {
+    if !model.muscles[i].path_points.is_empty() {
         return muscle_lengths(model, q)[i];
     }
+    polynomial_length(model, i, q)
+}
+
+/// `l_mt(0) − Σ_j ∫_0^{q_j} r_j(φ) dφ` of a polynomial-path muscle [m].
+fn polynomial_length(model: &Model, i: usize, q: &[f64]) -> f64 {
+    let mu = &model.muscles[i];
     let mut l = mu.length_at_zero;
     for (j, arm) in &mu.moment_arms {
         if let Some(c) = model.joints[*j].coord {
@@ -1015,23 +1022,7 @@ pub fn muscle_lengths(model: &Model, q: &[f64]) -> Vec<f64> {
     let mut d = Dynamics::new(model);
     let u = vec![0.0; model.n_coords];
     d.fwd_kinematics(q, &u);
-    (0..model.muscles.len())
-        .map(|i| {
-            let ids = &d.muscle_anchors[i];
-            if ids.is_empty() {
-                let mu = &model.muscles[i];
-                let mut l = mu.length_at_zero;
-                for (j, arm) in &mu.moment_arms {
-                    if let Some(c) = model.joints[*j].coord {
-                        l -= arm.integral(q[c]);
-                    }
-                }
-                l
-            } else {
-                ids.windows(2).map(|w| (d.anchor_position(w[1]) - d.anchor_position(w[0])).norm()).sum()
-            }
-        })
-        .collect()
+    (0..model.muscles.len()).map(|i| d.path_length(i, q)).collect()
 }
 
 /// Build the ODE state `[q, u, muscle states]` from coordinates, speeds and
