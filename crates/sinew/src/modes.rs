@@ -49,67 +49,9 @@ pub fn default_configuration(model: &Model) -> anyhow::Result<Configuration> {
 /// t = 0, flex undeformed, activations the steady state of the excitation just
 /// before t = 0 unless `initial_state.muscles` gives them, every fiber in
 /// static equilibrium; plus the scenario's extra joint torques and driven
-/// coordinates. (Mirrors the private `run::bind`.)
+/// coordinates (the runner's own binding, `run::initial_configuration`).
 pub fn scenario_configuration(path: &Path, scenario: &Scenario, model: &Model) -> anyhow::Result<Configuration> {
-    let unknown = |kind: &str, field: String, name: &str, known: Vec<String>| {
-        let line = scenario.locate(&field).map(|l| format!(":{l}")).unwrap_or_default();
-        anyhow::anyhow!(
-            "{}{line}: {field}: expected the name of a {kind} of model `{}` (one of: {}), found `{name}`",
-            path.display(),
-            model.name,
-            known.join(", ")
-        )
-    };
-    let muscle_names = || model.muscles.iter().map(|m| m.name.clone()).collect::<Vec<_>>();
-    let joint_names = || model.joints.iter().filter(|j| j.coord.is_some()).map(|j| j.name.clone()).collect::<Vec<_>>();
-    let coord_of = |name: &str, field: String| {
-        model
-            .joint_id(name)
-            .and_then(|j| model.joints[j].coord)
-            .ok_or_else(|| unknown("moving joint", field, name, joint_names()))
-    };
-    let mut exc0 = vec![0.0; model.muscles.len()];
-    for (name, e) in &scenario.excitations {
-        let i = model
-            .muscle_id(name)
-            .ok_or_else(|| unknown("muscle", format!("excitations.{name}"), name, muscle_names()))?;
-        exc0[i] = e.eval(-1e-9);
-    }
-    let mut joint_torques = vec![0.0; model.n_joint_coords];
-    for (name, t) in &scenario.extra_joint_torques {
-        joint_torques[coord_of(name, format!("extra_joint_torques.{name}"))?] = *t;
-    }
-    let n = model.n_coords;
-    let mut q = vec![0.0; n];
-    let mut u = vec![0.0; n];
-    for (name, init) in &scenario.initial_state.joints {
-        let c = coord_of(name, format!("initial_state.joints.{name}"))?;
-        q[c] = init.q;
-        u[c] = init.s;
-    }
-    let mut driven = Vec::new();
-    for d in &scenario.drives {
-        let c = coord_of(&d.joint, format!("drives.{}", d.joint))?;
-        let (q0, u0, _) = d.motion.eval(0.0);
-        q[c] = q0;
-        u[c] = u0;
-        driven.push(c);
-    }
-    let mut act: Vec<f64> = model.muscles.iter().zip(&exc0).map(|(m, &e)| m.mtu.activation.steady_state(e)).collect();
-    for (name, init) in &scenario.initial_state.muscles {
-        let i = model
-            .muscle_id(name)
-            .ok_or_else(|| unknown("muscle", format!("initial_state.muscles.{name}"), name, muscle_names()))?;
-        act[i] = init.activation;
-    }
-    let mut y0 = sinew_dynamics::initial_state(model, &q, &u, &act).with_context(|| format!("{}: initial state", path.display()))?;
-    if scenario.initial_state.flex == sinew_scenario::FlexInit::Static {
-        // As the runner: the bones statically deflected under the initial loads.
-        let line = scenario.locate("initial_state.flex").map(|l| format!(":{l}")).unwrap_or_default();
-        let inputs = sinew_dynamics::Inputs { excitations: &exc0, joint_torques: &joint_torques, prescribed: &[] };
-        y0 = sinew_dynamics::linearize::static_flex(model, &y0, inputs)
-            .with_context(|| format!("{}{line}: initial_state.flex: static", path.display()))?;
-    }
+    let crate::run::InitialConfiguration { y0, joint_torques, driven } = crate::run::initial_configuration(path, scenario, model)?;
     Ok(Configuration {
         y0,
         joint_torques,

@@ -286,6 +286,24 @@ fn add_payload(body: &mut sinew_model::Body, p: &sinew_scenario::Payload) {
     body.com = c;
 }
 
+/// A scenario's state at t = 0 bound to its model, as `sinew run` starts it.
+#[derive(Debug, Clone)]
+pub struct InitialConfiguration {
+    /// `[q, u, muscle states]` at t = 0 (drives applied, `flex: static` solved).
+    pub y0: Vec<f64>,
+    /// Constant extra generalized forces per joint coordinate.
+    pub joint_torques: Vec<f64>,
+    /// Coordinates driven by a prescribed motion.
+    pub driven: Vec<usize>,
+}
+
+/// The initial configuration of `scenario` on `model` (name checks with file
+/// and line, the drives at t = 0, activations, static deflection).
+pub fn initial_configuration(path: &Path, scenario: &Scenario, model: &Model) -> anyhow::Result<InitialConfiguration> {
+    let (drive, y0) = bind(path, scenario, model)?;
+    Ok(InitialConfiguration { y0, driven: drive.motions.iter().map(|(c, _)| *c).collect(), joint_torques: drive.joint_torques })
+}
+
 fn bind(path: &Path, scenario: &Scenario, model: &Model) -> anyhow::Result<(Drive, Vec<f64>)> {
     let unknown = |kind: &str, field: String, name: &str, known: Vec<String>| {
         let line = scenario.locate(&field).map(|l| format!(":{l}")).unwrap_or_default();
