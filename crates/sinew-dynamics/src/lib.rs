@@ -427,22 +427,21 @@ impl<'m> Dynamics<'m> {
         }
     }
 
-    /// The point forces of muscle `i`'s geometric path at tension `ft`: at
-    /// every via point `F_t (ê_k − ê_{k−1})`, with `ê_k` the unit vector to
-    /// the next point (each point pulled toward its neighbours).
-    fn path_forces(&self, i: usize, ft: f64) -> Vec<(usize, Vector3<f64>)> {
+    /// The point forces of muscle `i`'s geometric path at tension `ft`, each
+    /// handed to `apply(anchor, force)`: at every via point `F_t (ê_k − ê_{k−1})`,
+    /// with `ê_k` the unit vector to the next point (each point pulled toward
+    /// its neighbours).
+    fn path_forces(&self, i: usize, ft: f64, mut apply: impl FnMut(usize, Vector3<f64>)) {
         let ids = &self.muscle_anchors[i];
         let mut prev = Vector3::zeros();
-        let mut out = Vec::with_capacity(ids.len());
         for (k, &a) in ids.iter().enumerate() {
             let next = match ids.get(k + 1) {
                 Some(&b) => (self.anchor_position(b) - self.anchor_position(a)).try_normalize(0.0).unwrap_or_else(Vector3::zeros),
                 None => Vector3::zeros(),
             };
-            out.push((a, ft * (next - prev)));
+            apply(a, ft * (next - prev));
             prev = next;
         }
-        out
     }
 
     /// World position of anchor `i` (after stage 1) [m].
@@ -491,9 +490,9 @@ impl<'m> Dynamics<'m> {
                     }
                 }
             } else if ft != 0.0 {
-                for (a, f) in self.path_forces(i, ft) {
+                self.path_forces(i, ft, |a, f| {
                     apply_point_force(self.anchor_frame(a), &self.anchor_deps[a], &self.anchor_position(a), &f, gf.as_mut_slice());
-                }
+                });
             }
             self.ws.muscle_length[i] = l_mt;
             self.ws.muscle_rates[i] = rates;
@@ -814,9 +813,9 @@ impl<'m> Dynamics<'m> {
             if self.muscle_anchors[i].is_empty() {
                 continue;
             }
-            for (a, f) in self.path_forces(i, self.ws.muscles[i].tendon_force) {
+            self.path_forces(i, self.ws.muscles[i].tendon_force, |a, f| {
                 load(&mut out, &ancestors(self.anchors[a].body), self.anchor_position(a), -f, Vector3::zeros());
-            }
+            });
         }
         if let Some(set) = &self.contact {
             for c in &self.ws.contacts {
@@ -1036,8 +1035,10 @@ pub fn initial_state(model: &Model, q: &[f64], u: &[f64], activations: &[f64]) -
     let mut y = Vec::with_capacity(model.n_states());
     y.extend_from_slice(q);
     y.extend_from_slice(u);
+    // All lengths in one kinematics pass (geometric paths need the frames).
+    let lengths = muscle_lengths(model, q);
     for (i, mu) in model.muscles.iter().enumerate() {
-        let l_mt = musculotendon_length(model, i, q);
+        let l_mt = lengths[i];
         let s = match mu.mtu.equilibrium_state(activations[i], l_mt) {
             Ok(s) => s,
             // A slack musculotendon has no unique equilibrium: start with the
