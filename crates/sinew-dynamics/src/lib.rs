@@ -24,7 +24,7 @@ pub mod contact;
 pub mod kinematics;
 pub mod linearize;
 
-use nalgebra::{DMatrix, DVector, DVectorView, Matrix3xX, Vector3};
+use nalgebra::{Cholesky, DMatrix, DVector, DVectorView, Dyn, Matrix3xX, Vector3};
 use sinew_model::Model;
 use sinew_muscle::MuscleOutputs;
 
@@ -125,10 +125,53 @@ pub struct Workspace {
     pub udot: DVector<f64>,
     vtmp: Matrix3xX<f64>,
     idx: Vec<usize>,
-    factor: DMatrix<f64>,
+    /// Cholesky factor of `M` (or of `M_ff` with prescribed coordinates, for `cache.driven`).
+    chol: Option<Cholesky<f64, Dyn>>,
+    /// `f` before the joint torques and the path/contact forces are added (stage 4's own terms).
+    forcing_body: DVector<f64>,
+    /// Scratch of stage 5 with prescribed coordinates.
+    ud: DVector<f64>,
+    rhs_buf: DVector<f64>,
+    free: Vec<usize>,
+    bf: DVector<f64>,
+    /// Which stage results still hold for the last evaluated `(q, u)`.
+    cache: EvalCache,
     parts: Vec<(usize, Vector3<f64>)>,
     agg: Vec<[Vector3<f64>; 2]>,
     ybuf: Vec<f64>,
+}
+
+/// What the last successful [`Dynamics::derivatives`] left valid.
+///
+/// Stages depend on fewer inputs than the whole state: frames, contacts and
+/// the body forcing on `(q, u)`, the mass matrix and its factor on `q` only;
+/// the muscles' state (and the excitation) enter through stage 2 alone. A
+/// finite-difference Jacobian column in a muscle state or a driven coordinate
+/// (whose perturbation the prescribed motion overrides) therefore needs stage
+/// 2 and two triangular solves, a column in a speed needs no new factor. The
+/// reuse is exact: every skipped result is bitwise what recomputing it gives.
+#[derive(Debug, Clone, Default)]
+struct EvalCache {
+    /// Frames, contacts and `forcing_body` are those of `(q, u)`.
+    qu_valid: bool,
+    /// `mass` and `chol` are those of `q` (and `chol` of the driven set `driven`).
+    q_valid: bool,
+    q: Vec<f64>,
+    u: Vec<f64>,
+    /// Coordinates that were prescribed when `chol` was made (empty: `chol` factors all of `M`).
+    driven: Vec<usize>,
+}
+
+impl EvalCache {
+    fn invalidate(&mut self) {
+        self.qu_valid = false;
+        self.q_valid = false;
+    }
+}
+
+/// Bitwise equality of two slices (the cache must not reuse results across a change of even one ulp).
+fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
 }
 
 /// Constants of one flexible link derived from the model once.
@@ -279,7 +322,13 @@ impl<'m> Dynamics<'m> {
             udot: DVector::zeros(n),
             vtmp: Matrix3xX::zeros(n),
             idx: Vec::with_capacity(n),
-            factor: DMatrix::zeros(n, n),
+            chol: None,
+            forcing_body: DVector::zeros(n),
+            ud: DVector::zeros(n),
+            rhs_buf: DVector::zeros(n),
+            free: Vec::with_capacity(n),
+            bf: DVector::zeros(0),
+            cache: EvalCache::default(),
             parts: Vec::with_capacity(n),
             agg: Vec::new(),
             ybuf: vec![0.0; model.n_states()],
@@ -344,6 +393,18 @@ impl<'m> Dynamics<'m> {
         found
     }
 
+    /// Stage 3 at an unchanged `(q, u)`: the contacts found last time apply
+    /// their forces again (same order, so bitwise the same generalized forces).
+    fn reapply_contacts(&mut self) {
+        let Some(set) = &self.contact else { return };
+        let mut gf = std::mem::replace(&mut self.ws.gen_force, DVector::zeros(0));
+        for c in &self.ws.contacts {
+            let a = set.anchor[c.shape];
+            apply_point_force(self.anchor_frame(a), &self.anchor_deps[a], &c.point, &c.force, gf.as_mut_slice());
+        }
+        self.ws.gen_force = gf;
+    }
+
     /// The model.
     pub fn model(&self) -> &'m Model {
         self.model
@@ -389,16 +450,46 @@ impl<'m> Dynamics<'m> {
 
     fn evaluate(&mut self, y: &[f64], inputs: Inputs<'_>) -> Result<(), DynamicsError> {
         let (q, u, ms) = self.split(y);
-        self.fwd_kinematics(q, u);
+        let c = &mut self.ws.cache;
+        let same_q = c.q_valid && same_bits(&c.q, q);
+        let same_qu = same_q && c.qu_valid && same_bits(&c.u, u);
+        // Whatever is recomputed below is invalid until the evaluation succeeds.
+        c.qu_valid &= same_qu;
+        c.q_valid &= same_q;
+        if !same_qu {
+            self.kinematics(q, u);
+        }
         self.fwd_actuation(q, u, ms, inputs)?;
-        self.fwd_contact()?;
-        self.fwd_assemble(q, u);
-        self.fwd_acceleration(inputs.prescribed)
+        if same_qu {
+            self.reapply_contacts();
+        } else {
+            self.fwd_contact()?;
+            self.assemble_body(q, u);
+        }
+        self.add_applied();
+        self.acceleration(inputs.prescribed, same_q)?;
+        let c = &mut self.ws.cache;
+        if !same_q {
+            c.q.clear();
+            c.q.extend_from_slice(q);
+        }
+        if !same_qu {
+            c.u.clear();
+            c.u.extend_from_slice(u);
+        }
+        c.q_valid = true;
+        c.qu_valid = true;
+        Ok(())
     }
 
     /// Stage 1, `(q, u) ⇒ frames`: every body frame, then every anchor's
     /// section frame on a flexible link ([`kinematics::fwd_kinematics`]).
     pub fn fwd_kinematics(&mut self, q: &[f64], u: &[f64]) {
+        self.ws.cache.invalidate();
+        self.kinematics(q, u);
+    }
+
+    fn kinematics(&mut self, q: &[f64], u: &[f64]) {
         let m = self.model;
         let ws = &mut self.ws;
         kinematics::fwd_kinematics(m, &self.kc, q, u, &mut ws.frames, &mut ws.parts);
@@ -523,6 +614,14 @@ impl<'m> Dynamics<'m> {
     /// generalized forces `−K q_f − C u_f` (weak form of eqs. 2.6–2.9), the
     /// joint torques of stage 2 and the path and contact forces.
     pub fn fwd_assemble(&mut self, q: &[f64], u: &[f64]) {
+        self.ws.cache.invalidate();
+        self.assemble_body(q, u);
+        self.add_applied();
+    }
+
+    /// Stage 4's own terms: `M` and the inertia, gravity, elastic and damping
+    /// forcing, into `mass` and `forcing_body`.
+    fn assemble_body(&mut self, q: &[f64], u: &[f64]) {
         let m = self.model;
         let ws = &mut self.ws;
         ws.mass.fill(0.0);
@@ -659,6 +758,13 @@ impl<'m> Dynamics<'m> {
                 ws.mass[(r, c)] = ws.mass[(c, r)];
             }
         }
+        ws.forcing_body.copy_from(&ws.forcing);
+    }
+
+    /// `f = f_body + τ + Q`: the joint torques of stage 2, the path and contact forces.
+    fn add_applied(&mut self) {
+        let ws = &mut self.ws;
+        ws.forcing.copy_from(&ws.forcing_body);
         for (c, t) in ws.joint_torque.iter().enumerate() {
             ws.forcing[c] += t;
         }
@@ -670,48 +776,68 @@ impl<'m> Dynamics<'m> {
     /// `M_ff u̇_f = f_f − M_fd u̇_d` and the generalized force the drive must
     /// supply is `M_d· u̇ − f_d` (stored in `drive_force`).
     pub fn fwd_acceleration(&mut self, prescribed: &[Prescribed]) -> Result<(), DynamicsError> {
+        self.ws.cache.invalidate();
+        self.acceleration(prescribed, false)
+    }
+
+    /// Stage 5; `reuse`: `M` is unchanged since the factor in `chol` was made
+    /// (it is reused if it was made for the same driven set).
+    fn acceleration(&mut self, prescribed: &[Prescribed], reuse: bool) -> Result<(), DynamicsError> {
         let n = self.model.n_coords;
-        if !prescribed.is_empty() {
-            let driven = |c: usize| prescribed.iter().any(|p| p.coord == c);
-            let free: Vec<usize> = (0..n).filter(|&c| !driven(c)).collect();
-            let mut ud = DVector::zeros(n);
-            for p in prescribed {
-                ud[p.coord] = p.udot;
-            }
-            let mut rhs = &self.ws.forcing - &self.ws.mass * &ud;
-            let nf = free.len();
-            let mut mff = DMatrix::zeros(nf, nf);
-            let mut bf = DVector::zeros(nf);
-            for (a, &r) in free.iter().enumerate() {
-                bf[a] = rhs[r];
-                for (b, &c) in free.iter().enumerate() {
-                    mff[(a, b)] = self.ws.mass[(r, c)];
+        let ws = &mut self.ws;
+        let same_set = ws.cache.driven.len() == prescribed.len() && ws.cache.driven.iter().zip(prescribed).all(|(&c, p)| c == p.coord);
+        let reuse = reuse && same_set && ws.chol.is_some();
+        if !reuse {
+            ws.cache.driven.clear();
+            ws.cache.driven.extend(prescribed.iter().map(|p| p.coord));
+            // Factor a copy held in the workspace (its storage is reused: no allocation).
+            let mut buf = match ws.chol.take() {
+                Some(c) => c.unpack(),
+                None => DMatrix::zeros(0, 0),
+            };
+            if prescribed.is_empty() {
+                buf.resize_mut(n, n, 0.0);
+                buf.copy_from(&ws.mass);
+            } else {
+                ws.free.clear();
+                ws.free.extend((0..n).filter(|&c| !prescribed.iter().any(|p| p.coord == c)));
+                let nf = ws.free.len();
+                buf.resize_mut(nf, nf, 0.0);
+                for (b, &c) in ws.free.iter().enumerate() {
+                    for (a, &r) in ws.free.iter().enumerate() {
+                        buf[(a, b)] = ws.mass[(r, c)];
+                    }
                 }
             }
-            let chol = mff.cholesky().ok_or(DynamicsError::SingularMassMatrix)?;
-            chol.solve_mut(&mut bf);
-            for (a, &r) in free.iter().enumerate() {
-                ud[r] = bf[a];
-            }
-            rhs = &self.ws.mass * &ud - &self.ws.forcing;
-            self.ws.drive_force = prescribed.iter().map(|p| rhs[p.coord]).collect();
-            self.ws.udot.copy_from(&ud);
+            ws.chol = Some(buf.cholesky().ok_or(DynamicsError::SingularMassMatrix)?);
+        }
+        let chol = ws.chol.as_ref().expect("factored above");
+        if prescribed.is_empty() {
+            ws.drive_force.clear();
+            ws.udot.copy_from(&ws.forcing);
+            chol.solve_mut(&mut ws.udot);
             return Ok(());
         }
-        // Factor a copy held in the workspace (reused, so no allocation per evaluation).
-        let mut buf = std::mem::replace(&mut self.ws.factor, DMatrix::zeros(0, 0));
-        buf.copy_from(&self.ws.mass);
-        let chol = buf.cholesky().ok_or(DynamicsError::SingularMassMatrix);
-        let chol = match chol {
-            Ok(c) => c,
-            Err(e) => {
-                self.ws.factor = DMatrix::zeros(n, n);
-                return Err(e);
-            }
-        };
-        self.ws.udot.copy_from(&self.ws.forcing);
-        chol.solve_mut(&mut self.ws.udot);
-        self.ws.factor = chol.unpack();
+        // M_ff u̇_f = f_f − M_fd u̇_d, then the drive forces M_d· u̇ − f_d.
+        ws.ud.fill(0.0);
+        for p in prescribed {
+            ws.ud[p.coord] = p.udot;
+        }
+        ws.rhs_buf.copy_from(&ws.forcing);
+        ws.rhs_buf.gemv(-1.0, &ws.mass, &ws.ud, 1.0);
+        ws.bf.resize_vertically_mut(ws.free.len(), 0.0);
+        for (a, &r) in ws.free.iter().enumerate() {
+            ws.bf[a] = ws.rhs_buf[r];
+        }
+        chol.solve_mut(&mut ws.bf);
+        for (a, &r) in ws.free.iter().enumerate() {
+            ws.ud[r] = ws.bf[a];
+        }
+        ws.rhs_buf.copy_from(&ws.forcing);
+        ws.rhs_buf.gemv(1.0, &ws.mass, &ws.ud, -1.0);
+        ws.drive_force.clear();
+        ws.drive_force.extend(prescribed.iter().map(|p| ws.rhs_buf[p.coord]));
+        ws.udot.copy_from(&ws.ud);
         Ok(())
     }
 
