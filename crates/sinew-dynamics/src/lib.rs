@@ -416,7 +416,9 @@ impl<'m> Dynamics<'m> {
         (&y[..n], &y[n..2 * n], &y[2 * n..])
     }
 
-    /// Full evaluation: `dy/dt = F(t, y)` (all stages in order).
+    /// Full evaluation: `dy/dt = F(t, y)` (all stages in order). Stages whose
+    /// inputs are bitwise unchanged since the last successful call are reused
+    /// (see `EvalCache`): the result is exactly that of a fresh evaluation.
     pub fn derivatives(&mut self, y: &[f64], inputs: Inputs<'_>, dydt: &mut [f64]) -> Result<(), DynamicsError> {
         let m = self.model;
         if y.len() != m.n_states() || dydt.len() != m.n_states() {

@@ -393,15 +393,22 @@ pub fn rhs_cost(path: &Path, scenario: &Scenario, model: &Model, n: usize, batch
     };
     let mut system = System { dynamics, drive: &drive, exc: vec![0.0; model.muscles.len()], prescribed: Vec::new() };
     let mut dydt = vec![0.0; y0.len()];
+    // Alternate with a copy whose coordinates are one ulp off, so that every call is a full
+    // evaluation (the dynamics reuse stages at an unchanged q, u: see `Dynamics::derivatives`).
+    let mut y1 = y0.clone();
+    for v in &mut y1[..model.n_coords] {
+        *v = v.next_up();
+    }
+    let states = [&y0, &y1];
     // Warm up (first-touch allocations, caches).
-    for _ in 0..n.clamp(1, 100) {
-        system.rhs(0.0, &y0, &mut dydt).map_err(|e| anyhow::anyhow!("rhs at the initial state: {}", e.message))?;
+    for k in 0..n.clamp(1, 100) {
+        system.rhs(0.0, states[k % 2], &mut dydt).map_err(|e| anyhow::anyhow!("rhs at the initial state: {}", e.message))?;
     }
     let mut best = f64::INFINITY;
     for _ in 0..batches.max(1) {
         let start = Instant::now();
-        for _ in 0..n.max(1) {
-            system.rhs(0.0, std::hint::black_box(&y0), &mut dydt).map_err(|e| anyhow::anyhow!("rhs at the initial state: {}", e.message))?;
+        for k in 0..n.max(1) {
+            system.rhs(0.0, std::hint::black_box(states[k % 2]), &mut dydt).map_err(|e| anyhow::anyhow!("rhs at the initial state: {}", e.message))?;
             std::hint::black_box(&dydt);
         }
         best = best.min(start.elapsed().as_secs_f64() / n.max(1) as f64);
