@@ -17,6 +17,13 @@
 //!
 //! The [`Model`] is immutable; [`Dynamics`] holds only model-derived constants
 //! (beam stiffness and damping matrices) and a scratch [`Workspace`].
+//!
+//! [`Dynamics::derivatives`] skips the stages whose inputs are bitwise the same
+//! as in its previous call: at the same `(q, u)` only stage 2 and two triangular
+//! solves run (a finite-difference Jacobian column in a muscle state or in a
+//! driven coordinate), at the same `q` the mass matrix's factor is reused (a
+//! column in a speed). `tests/evaluation_cache.rs` checks that the results are
+//! bitwise those of a fresh evaluation.
 
 #![warn(missing_docs)]
 
