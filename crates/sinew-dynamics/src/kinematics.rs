@@ -30,15 +30,6 @@ pub(crate) fn add_col(m: &mut Matrix3xX<f64>, c: usize, v: &Vector3<f64>) {
     s[2] += v.z;
 }
 
-/// Set column `c` of a 3 × n matrix to `v`.
-#[inline]
-pub(crate) fn set_col(m: &mut Matrix3xX<f64>, c: usize, v: &Vector3<f64>) {
-    let s = &mut m.as_mut_slice()[3 * c..3 * c + 3];
-    s[0] = v.x;
-    s[1] = v.y;
-    s[2] = v.z;
-}
-
 /// Kinematic quantities of one body frame (world components).
 #[derive(Debug, Clone)]
 pub struct FrameKin {
@@ -79,8 +70,8 @@ impl FrameKin {
     pub fn copy_from(&mut self, other: &FrameKin) {
         self.rot = other.rot;
         self.pos = other.pos;
-        self.omega_partial.copy_from(&other.omega_partial);
-        self.vel_partial.copy_from(&other.vel_partial);
+        self.omega_partial.as_mut_slice().copy_from_slice(other.omega_partial.as_slice());
+        self.vel_partial.as_mut_slice().copy_from_slice(other.vel_partial.as_slice());
         self.omega = other.omega;
         self.vel = other.vel;
         self.alpha_rem = other.alpha_rem;
@@ -95,16 +86,69 @@ impl FrameKin {
     }
 
     /// Move this frame's point by the body-fixed offset `d` (world components),
-    /// in place: `v += ω × d`, `ã += α̃ × d + ω × (ω × d)`.
-    pub(crate) fn shift_origin(&mut self, d: &Vector3<f64>) {
+    /// in place: `v += ω × d`, `ã += α̃ × d + ω × (ω × d)`; `V_r += Ω_r × d`
+    /// over the columns `cols`, which must hold every nonzero `Ω_r`.
+    pub(crate) fn shift_origin(&mut self, d: &Vector3<f64>, cols: &[usize]) {
         self.pos += d;
-        for r in 0..self.vel_partial.ncols() {
+        for &r in cols {
             let c = col(&self.omega_partial, r).cross(d);
             add_col(&mut self.vel_partial, r, &c);
         }
         self.vel += self.omega.cross(d);
         self.acc_rem += self.alpha_rem.cross(d) + self.omega.cross(&self.omega.cross(d));
     }
+}
+
+/// A block of a slope Gram matrix on the bending dofs of one element,
+/// `first..first + len` (the entries of the element's shape row: 2 in
+/// element 0, whose left node is clamped, else 4), symmetric.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GramBlock {
+    /// First dof of the element.
+    pub first: usize,
+    /// Number of dofs (2 or 4).
+    pub len: usize,
+    /// The block, `m[a][b]` for dofs `first + a`, `first + b`.
+    pub m: [[f64; 4]; 4],
+}
+
+impl GramBlock {
+    /// `(G_b − G_a)` on element `e`'s dofs: the part of `∫ N'N'ᵀ` between
+    /// two stations of element `e` (`G_a`, `G_b` from [`sinew_beam::HermiteBeam::slope_gram`]).
+    fn difference(beam: &sinew_beam::HermiteBeam, e: usize, ga: &DMatrix<f64>, gb: &DMatrix<f64>) -> Self {
+        let first = (2 * e).saturating_sub(2);
+        let len = 2 * (e + 1) - first;
+        debug_assert!(len <= 4 && first + len <= beam.n_dof());
+        let mut m = [[0.0; 4]; 4];
+        for (a, row) in m.iter_mut().enumerate().take(len) {
+            for (b, v) in row.iter_mut().enumerate().take(len) {
+                *v = gb[(first + a, first + b)] - ga[(first + a, first + b)];
+            }
+        }
+        GramBlock { first, len, m }
+    }
+
+    /// The block's dofs of `x` (a whole bending plane's coordinates), padded with zeros to 4.
+    #[inline]
+    fn gather(&self, x: &[f64]) -> [f64; 4] {
+        match x[self.first..self.first + self.len] {
+            [a, b, c, d] => [a, b, c, d],
+            [a, b] => [a, b, 0.0, 0.0],
+            _ => unreachable!("an element has 2 or 4 bending dofs"),
+        }
+    }
+
+    /// `B x` for the block's (padded) dofs `x`.
+    #[inline]
+    fn apply(&self, x: &[f64; 4]) -> [f64; 4] {
+        self.m.map(|row| dot4(&row, x))
+    }
+}
+
+/// `a · b` of two 4-vectors.
+#[inline]
+fn dot4(a: &[f64; 4], b: &[f64; 4]) -> f64 {
+    (a[0] * b[0] + a[1] * b[1]) + (a[2] * b[2] + a[3] * b[3])
 }
 
 /// Constants of one station `x` on a flexible link, evaluated once per model
@@ -124,6 +168,10 @@ pub struct StationConsts {
     /// `G(x)` vanishes outside its leading `gram_dim × gram_dim` block (the
     /// dofs of the elements up to `x`).
     pub gram_dim: usize,
+    /// With the shortening: the element-local part `L(x) = ∫_{x_e}^x N'N'ᵀ`
+    /// of `G(x) = G(x_e) + L(x)`, `x_e` the start of the element of `x`
+    /// (the node sums `G(x_e) q` etc. are per evaluation, [`Shortening`]).
+    pub gram_local: Option<GramBlock>,
 }
 
 impl StationConsts {
@@ -131,13 +179,98 @@ impl StationConsts {
     pub fn new(model: &Model, flex: usize, x: f64) -> Self {
         let link = &model.flexible[flex];
         let x = x.clamp(0.0, link.beam.length());
+        let bend = link.beam.shape(x);
+        let e = bend.element();
+        let gram = link.geometric_stiffening.then(|| link.beam.slope_gram(x));
+        let gram_local = gram.as_ref().map(|g| {
+            let ge = link.beam.slope_gram(e as f64 * link.beam.element_length());
+            GramBlock::difference(&link.beam, e, &ge, g)
+        });
         StationConsts {
             flex,
             x,
-            bend: link.beam.shape(x),
+            bend,
             lin: link.beam.linear_shape(x),
-            gram: link.geometric_stiffening.then(|| link.beam.slope_gram(x)),
-            gram_dim: (2 * (link.beam.shape(x).element() + 1)).min(link.beam.n_dof()),
+            gram,
+            gram_dim: (2 * (e + 1)).min(link.beam.n_dof()),
+            gram_local,
+        }
+    }
+}
+
+/// Per evaluation, for every flexible link that keeps the shortening and
+/// every bending plane, the node sums at each element start `x_e`
+/// (`e = 0..n_elements`): `G(x_e) q`, `G(x_e) u`, `qᵀ G(x_e) q`,
+/// `qᵀ G(x_e) u`, `uᵀ G(x_e) u`. Cumulative over the elements,
+/// `G(x_{e+1}) = G(x_e) + B_e` with `B_e` the 4 × 4 block of element `e`
+/// ([`KinConsts::gram_elements`]), so a station in element `e` adds only its
+/// local block ([`StationConsts::gram_local`]).
+#[derive(Debug, Clone, Default)]
+pub struct Shortening {
+    /// Per flexible link, per bending plane (empty without the shortening).
+    planes: Vec<Vec<NodeGram>>,
+}
+
+/// The node sums of one bending plane (see [`Shortening`]).
+#[derive(Debug, Clone)]
+struct NodeGram {
+    /// `G(x_e) q`, element `e`'s start at `[e nb .. (e + 1) nb]`.
+    gq: Vec<f64>,
+    /// `G(x_e) u`, same layout.
+    gu: Vec<f64>,
+    /// `qᵀ G(x_e) q` per element start.
+    qgq: Vec<f64>,
+    /// `qᵀ G(x_e) u`.
+    qgu: Vec<f64>,
+    /// `uᵀ G(x_e) u`.
+    ugu: Vec<f64>,
+}
+
+impl Shortening {
+    /// Storage for `model` (zeros until [`Shortening::update`]).
+    pub fn new(model: &Model) -> Self {
+        let planes = model
+            .flexible
+            .iter()
+            .map(|l| {
+                if !l.geometric_stiffening {
+                    return Vec::new();
+                }
+                let (nb, ne) = (l.beam.n_dof(), l.beam.n_elements());
+                let node = NodeGram { gq: vec![0.0; nb * ne], gu: vec![0.0; nb * ne], qgq: vec![0.0; ne], qgu: vec![0.0; ne], ugu: vec![0.0; ne] };
+                vec![node; l.bending_planes]
+            })
+            .collect();
+        Shortening { planes }
+    }
+
+    /// Node sums at `(q, u)`: `G(x_0) = 0`, then
+    /// `G(x_{e+1}) q = G(x_e) q + B_e q`, `qᵀ G(x_{e+1}) q = qᵀ G(x_e) q + q_eᵀ B_e q_e`, …
+    pub fn update(&mut self, model: &Model, kc: &KinConsts, q: &[f64], u: &[f64]) {
+        for (f, link) in model.flexible.iter().enumerate() {
+            let blocks = &kc.gram_elements[f];
+            let nb = link.beam.n_dof();
+            for (p, ng) in self.planes[f].iter_mut().enumerate() {
+                let b = link.coord_offset + link.bending_offset(p);
+                let (qs, us) = (&q[b..b + nb], &u[b..b + nb]);
+                ng.gq[..nb].fill(0.0);
+                ng.gu[..nb].fill(0.0);
+                (ng.qgq[0], ng.qgu[0], ng.ugu[0]) = (0.0, 0.0, 0.0);
+                for (e, blk) in blocks.iter().enumerate().take(blocks.len() - 1) {
+                    let (qe, ue) = (blk.gather(qs), blk.gather(us));
+                    let (bq, bu) = (blk.apply(&qe), blk.apply(&ue));
+                    ng.qgq[e + 1] = ng.qgq[e] + dot4(&qe, &bq);
+                    ng.qgu[e + 1] = ng.qgu[e] + dot4(&ue, &bq);
+                    ng.ugu[e + 1] = ng.ugu[e] + dot4(&ue, &bu);
+                    ng.gq.copy_within(e * nb..(e + 1) * nb, (e + 1) * nb);
+                    ng.gu.copy_within(e * nb..(e + 1) * nb, (e + 1) * nb);
+                    for a in 0..blk.len {
+                        let i = (e + 1) * nb + blk.first + a;
+                        ng.gq[i] += bq[a];
+                        ng.gu[i] += bu[a];
+                    }
+                }
+            }
         }
     }
 }
@@ -157,7 +290,8 @@ pub(crate) struct SectionPoint {
 /// remainder acceleration (body-frame components), and in `parts` the partial
 /// velocity `∂ṗ/∂u_g` (body frame) of every flex coordinate `g` it depends
 /// on: `N_i e_b − (G q_w)_i e_a`, `N_i e_n − (G q_v)_i e_a`, `L_k e_a`.
-pub(crate) fn section_point(model: &Model, sc: &StationConsts, q: &[f64], u: &[f64], parts: &mut Vec<(usize, Vector3<f64>)>) -> SectionPoint {
+/// `sh` holds the node sums of the shortening at `(q, u)` ([`Shortening::update`]).
+pub(crate) fn section_point(model: &Model, sc: &StationConsts, q: &[f64], u: &[f64], sh: &Shortening, parts: &mut Vec<(usize, Vector3<f64>)>) -> SectionPoint {
     let link = &model.flexible[sc.flex];
     let (ea, eb, en) = (link.axis.into_inner(), link.bending.into_inner(), link.normal());
     let o = link.coord_offset;
@@ -176,40 +310,37 @@ pub(crate) fn section_point(model: &Model, sc: &StationConsts, q: &[f64], u: &[f
         }
         pos += w * dir;
         vel += wd * dir;
-        match &sc.gram {
+        match &sc.gram_local {
             None => {
                 for e in sc.bend.entries() {
                     parts.push((b + e.dof, dir * e.n));
                 }
             }
-            Some(g) => {
-                // Shortening s = ½ qᵀ G q, ṡ = (G q)·u, s̈|_{u̇=0} = uᵀ G u.
+            Some(lb) => {
+                // Shortening s = ½ qᵀ G q, ṡ = (G q)·u, s̈|_{u̇=0} = uᵀ G u with
+                // G(x) = G(x_e) + L(x): the node sums at x_e plus the element's block.
                 let (qs, us) = (&q[b..b + nb], &u[b..b + nb]);
-                let gs = g.as_slice();
-                let mut n_of = [0.0; 64];
-                let big = nb > 64;
-                let mut n_vec = if big { vec![0.0; nb] } else { Vec::new() };
-                for e in sc.bend.entries() {
-                    if big { n_vec[e.dof] = e.n } else { n_of[e.dof] = e.n }
-                }
-                let (mut s, mut sd, mut sdd) = (0.0, 0.0, 0.0);
-                let gd = sc.gram_dim;
-                for i in 0..gd {
-                    let col = &gs[i * nb..i * nb + gd];
-                    let (mut gq, mut gu) = (0.0, 0.0);
-                    for k in 0..gd {
-                        gq += col[k] * qs[k];
-                        gu += col[k] * us[k];
-                    }
-                    s += 0.5 * gq * qs[i];
-                    sd += gq * us[i];
-                    sdd += gu * us[i];
-                    let ni = if big { n_vec[i] } else { n_of[i] };
-                    if ni != 0.0 || gq != 0.0 {
-                        parts.push((b + i, dir * ni - ea * gq));
+                let e = sc.bend.element();
+                let ng = &sh.planes[sc.flex][p];
+                let gq_e = &ng.gq[e * nb..(e + 1) * nb];
+                let (qe, ue) = (lb.gather(qs), lb.gather(us));
+                let (lq, lu) = (lb.apply(&qe), lb.apply(&ue));
+                let s2 = ng.qgq[e] + dot4(&qe, &lq);
+                let sd = ng.qgu[e] + dot4(&ue, &lq);
+                let sdd = ng.ugu[e] + dot4(&ue, &lu);
+                // Partials: −(G q)_i e_a for every dof up to the element, plus N_i dir on its own.
+                for (i, &gq) in gq_e.iter().enumerate().take(lb.first) {
+                    if gq != 0.0 {
+                        parts.push((b + i, -ea * gq));
                     }
                 }
-                pos -= s * ea;
+                for (a, en) in sc.bend.entries().iter().enumerate() {
+                    let gq = gq_e[lb.first + a] + lq[a];
+                    if en.n != 0.0 || gq != 0.0 {
+                        parts.push((b + en.dof, dir * en.n - ea * gq));
+                    }
+                }
+                pos -= 0.5 * s2 * ea;
                 vel -= sd * ea;
                 acc -= sdd * ea;
             }
@@ -228,17 +359,19 @@ pub(crate) fn section_point(model: &Model, sc: &StationConsts, q: &[f64], u: &[f
 
 /// Move frame `a` (a copy of flexible link `sc.flex`'s carrier frame) to the
 /// section at station `sc`: origin on the deformed axis (deflection,
-/// shortening, stretch) and orientation rotated by the slopes and the twist,
+/// shortening, stretch) and orientation rotated by the slopes and the twist
+/// (`cols`: the coordinates `a` depends on, the link's own included),
 /// `R_s = Rot(e_n, w') Rot(−e_b, v') Rot(e_a, φ)`, each rotation about an axis
 /// fixed in the previous frame, so `ω += a_k θ̇_k` and `α̃ += ω × a_k θ̇_k` in
 /// turn (the chain rule of successive rotations; paper §2: the tip body
 /// "rotates by q1 + q3").
-pub(crate) fn apply_section(model: &Model, sc: &StationConsts, q: &[f64], u: &[f64], a: &mut FrameKin, parts: &mut Vec<(usize, Vector3<f64>)>) {
-    let sp = section_point(model, sc, q, u, parts);
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn apply_section(model: &Model, sc: &StationConsts, q: &[f64], u: &[f64], sh: &Shortening, a: &mut FrameKin, cols: &[usize], parts: &mut Vec<(usize, Vector3<f64>)>) {
+    let sp = section_point(model, sc, q, u, sh, parts);
     let r = a.rot;
     let c = r * sp.pos;
     let omega_p = a.omega;
-    a.shift_origin(&c);
+    a.shift_origin(&c, cols);
     for (g, v) in parts.iter() {
         add_col(&mut a.vel_partial, *g, &(r * v));
     }
@@ -246,7 +379,7 @@ pub(crate) fn apply_section(model: &Model, sc: &StationConsts, q: &[f64], u: &[f
     a.vel += v_rel;
     a.acc_rem += 2.0 * omega_p.cross(&v_rel) + r * sp.acc;
     let mut rot = SectionRotation { rot: a.rot, omega: a.omega, alpha_rem: a.alpha_rem };
-    section_rotation(model, sc, q, u, &mut rot, parts);
+    section_rotation(model, sc, q, u, &mut rot, parts, true);
     for (g, w) in parts.iter() {
         add_col(&mut a.omega_partial, *g, w);
     }
@@ -268,40 +401,68 @@ pub(crate) struct SectionRotation {
 /// axis fixed in the previous frame, so `ω += a_k θ̇_k` and `α̃ += ω × a_k θ̇_k`
 /// in turn. `parts` receives the partial angular velocity (world) of every
 /// flex coordinate involved; the carrier's own partials are unchanged.
-pub(crate) fn section_rotation(model: &Model, sc: &StationConsts, q: &[f64], u: &[f64], r: &mut SectionRotation, parts: &mut Vec<(usize, Vector3<f64>)>) {
+/// With `twist == false` the orientation stops before the twist rotation
+/// (the rates include it): enough for the section's axis `R_s e_a`, which
+/// the twist about `e_a` leaves in place.
+pub(crate) fn section_rotation(model: &Model, sc: &StationConsts, q: &[f64], u: &[f64], r: &mut SectionRotation, parts: &mut Vec<(usize, Vector3<f64>)>, twist: bool) {
     let link = &model.flexible[sc.flex];
     parts.clear();
-    let (ea, eb, en) = (link.axis.into_inner(), link.bending.into_inner(), link.normal());
     let o = link.coord_offset;
-    let mut rotate = |r: &mut SectionRotation, axis_local: Vector3<f64>, base: usize, entries: &mut dyn Iterator<Item = (usize, f64)>| {
-        let axis_n = r.rot * axis_local;
-        let (mut angle, mut rate) = (0.0, 0.0);
-        for (dof, dn) in entries {
-            let g = base + dof;
-            parts.push((g, axis_n * dn));
-            angle += dn * q[g];
-            rate += dn * u[g];
-        }
-        let w_rel = axis_n * rate;
-        r.alpha_rem += r.omega.cross(&w_rel);
-        r.omega += w_rel;
-        r.rot *= Rotation3::from_axis_angle(&Unit::new_unchecked(axis_local), angle).into_inner();
-    };
-    rotate(r, en, o + link.bending_offset(0), &mut sc.bend.entries().iter().map(|e| (e.dof, e.dn)));
+    let slopes = || sc.bend.entries().iter().map(|e| (e.dof, e.dn));
+    rotate_about(r, &link.normal(), o + link.bending_offset(0), slopes(), q, u, parts, true);
     if link.bending_planes == 2 {
-        rotate(r, -eb, o + link.bending_offset(1), &mut sc.bend.entries().iter().map(|e| (e.dof, e.dn)));
+        rotate_about(r, &-link.bending.into_inner(), o + link.bending_offset(1), slopes(), q, u, parts, true);
     }
     if let Some(t) = link.torsion_offset() {
-        rotate(r, ea, o + t, &mut sc.lin.entries().iter().map(|e| (e.dof, e.n)));
+        rotate_about(r, &link.axis, o + t, sc.lin.entries().iter().map(|e| (e.dof, e.n)), q, u, parts, twist);
+    }
+}
+
+/// One rotation of [`section_rotation`]: by `θ = Σ c_k q_{base+k}` about
+/// `axis_local` (fixed in `r`'s current frame, world `a = R axis_local`):
+/// partials `a c_k`, `ω += a θ̇`, `α̃ += ω × a θ̇`, and `R ← R Rot(axis_local, θ)` if `rotate`.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn rotate_about(
+    r: &mut SectionRotation,
+    axis_local: &Vector3<f64>,
+    base: usize,
+    entries: impl Iterator<Item = (usize, f64)>,
+    q: &[f64],
+    u: &[f64],
+    parts: &mut Vec<(usize, Vector3<f64>)>,
+    rotate: bool,
+) {
+    let axis_n = r.rot * axis_local;
+    let (mut angle, mut rate) = (0.0, 0.0);
+    for (dof, c) in entries {
+        let g = base + dof;
+        parts.push((g, axis_n * c));
+        angle += c * q[g];
+        rate += c * u[g];
+    }
+    let w_rel = axis_n * rate;
+    r.alpha_rem += r.omega.cross(&w_rel);
+    r.omega += w_rel;
+    if rotate {
+        r.rot *= Rotation3::from_axis_angle(&Unit::new_unchecked(*axis_local), angle).into_inner();
     }
 }
 
 /// Model-derived constants of the kinematics: the station of every joint
-/// whose parent is a flexible link (`None` otherwise), by joint index.
+/// whose parent is a flexible link (`None` otherwise), by joint index, the
+/// coordinates every body depends on and the element blocks of the slope
+/// Gram matrices.
 #[derive(Debug, Clone)]
 pub struct KinConsts {
     /// Per joint: its attachment station on a flexible parent.
     pub joint_stations: Vec<Option<StationConsts>>,
+    /// Per body: the coordinates its motion depends on (ascending), outside
+    /// which its partial velocities vanish.
+    pub deps: Vec<Vec<usize>>,
+    /// Per flexible link that keeps the shortening (else empty), per element
+    /// `e`: `B_e = ∫_{x_e}^{x_{e+1}} N'N'ᵀ = G(x_{e+1}) − G(x_e)` on its dofs.
+    pub gram_elements: Vec<Vec<GramBlock>>,
 }
 
 impl KinConsts {
@@ -317,13 +478,27 @@ impl KinConsts {
                 })
             })
             .collect();
-        KinConsts { joint_stations }
+        let gram_elements = model
+            .flexible
+            .iter()
+            .map(|l| {
+                if !l.geometric_stiffening {
+                    return Vec::new();
+                }
+                let h = l.beam.element_length();
+                let g: Vec<DMatrix<f64>> = (0..=l.beam.n_elements()).map(|e| l.beam.slope_gram(e as f64 * h)).collect();
+                (0..l.beam.n_elements()).map(|e| GramBlock::difference(&l.beam, e, &g[e], &g[e + 1])).collect()
+            })
+            .collect();
+        KinConsts { joint_stations, deps: crate::dependencies(model), gram_elements }
     }
 }
 
 /// `(q, u) ⇒ frames`: pose, partial velocities and remainder accelerations of
-/// every body, in tree order (paper eq. 2.4 needs `∂ω/∂s`, `∂v/∂s`).
-pub fn fwd_kinematics(model: &Model, kc: &KinConsts, q: &[f64], u: &[f64], frames: &mut [FrameKin], parts: &mut Vec<(usize, Vector3<f64>)>) {
+/// every body, in tree order (paper eq. 2.4 needs `∂ω/∂s`, `∂v/∂s`); first
+/// the shortening's node sums `sh` at `(q, u)`.
+pub fn fwd_kinematics(model: &Model, kc: &KinConsts, q: &[f64], u: &[f64], frames: &mut [FrameKin], parts: &mut Vec<(usize, Vector3<f64>)>, sh: &mut Shortening) {
+    sh.update(model, kc, q, u);
     for k in 0..model.bodies.len() {
         let Some(j) = model.bodies[k].parent_joint else {
             let f = &mut frames[k];
@@ -343,20 +518,22 @@ pub fn fwd_kinematics(model: &Model, kc: &KinConsts, q: &[f64], u: &[f64], frame
         let (done, rest) = frames.split_at_mut(k);
         let a = &mut rest[0];
         a.copy_from(&done[joint.parent]);
+        // Every partial of the frames built here vanishes outside the body's dependencies.
+        let cols = &kc.deps[k];
         let t_off = joint.origin.translation.vector;
         let r_off = joint.origin.rotation.to_rotation_matrix().into_inner();
         match &kc.joint_stations[j] {
             None => {
                 let d = a.rot * t_off;
-                a.shift_origin(&d);
+                a.shift_origin(&d, cols);
                 a.rot *= r_off;
             }
             Some(sc) => {
                 let link = &model.flexible[sc.flex];
                 let t_perp = t_off - sc.x * link.axis.into_inner();
-                apply_section(model, sc, q, u, a, parts);
+                apply_section(model, sc, q, u, sh, a, cols, parts);
                 let d = a.rot * t_perp;
-                a.shift_origin(&d);
+                a.shift_origin(&d, cols);
                 a.rot *= r_off;
             }
         }
@@ -375,7 +552,7 @@ pub fn fwd_kinematics(model: &Model, kc: &KinConsts, q: &[f64], u: &[f64], frame
                 let (qj, uj) = (q[c], u[c]);
                 let d = axis_n * qj;
                 let omega_a = a.omega;
-                a.shift_origin(&d);
+                a.shift_origin(&d, cols);
                 add_col(&mut a.vel_partial, c, &axis_n);
                 a.vel += axis_n * uj;
                 a.acc_rem += 2.0 * omega_a.cross(&(axis_n * uj));

@@ -29,7 +29,7 @@ use sinew_model::Model;
 use sinew_muscle::MuscleOutputs;
 
 pub use kinematics::{FrameKin, KinConsts, StationConsts};
-use kinematics::{col, set_col};
+use kinematics::col;
 use nalgebra::Matrix3;
 use sinew_model::BodyId;
 
@@ -123,12 +123,23 @@ pub struct Workspace {
     // ---- computed by fwd_acceleration
     /// Generalized accelerations.
     pub udot: DVector<f64>,
-    vtmp: Matrix3xX<f64>,
-    idx: Vec<usize>,
     factor: DMatrix<f64>,
     parts: Vec<(usize, Vector3<f64>)>,
-    agg: Vec<[Vector3<f64>; 2]>,
+    /// Stage 4, per own coordinate `g` of a flexible link: its carrier
+    /// coupling `[Σ m R v_g; Σ (m r × R v_g + I W_g)]`.
+    agg: Vec<Six>,
     ybuf: Vec<f64>,
+    /// Stage 1: node sums of the shortening at the last `(q, u)`.
+    shortening: kinematics::Shortening,
+    /// Stage 4, per dependency of a body: `[V; Ω]` and its image `K [V; Ω]`
+    /// under the body's spatial inertia.
+    six_b: Vec<Six>,
+    six_c: Vec<Six>,
+    /// Stage 4, per partial of a beam point: `√m ∂ṗ/∂u_g` (body frame) and
+    /// of its section `√i e·W_g`, with their coordinates.
+    point_v: Vec<[f64; 3]>,
+    point_w: Vec<[f64; 1]>,
+    point_idx: Vec<usize>,
 }
 
 /// Constants of one flexible link derived from the model once.
@@ -141,6 +152,9 @@ struct BeamConsts {
     damping: DMatrix<f64>,
     /// Gauss points: station constants and weight [m].
     points: Vec<(StationConsts, f64)>,
+    /// Per Gauss point: `(√m_p, √i_p)`, the square roots of its mass
+    /// `ρ w_p` and of its section's inertia `i_p w_p` about the axis.
+    sqrt_mass: Vec<(f64, f64)>,
 }
 
 impl BeamConsts {
@@ -166,8 +180,9 @@ impl BeamConsts {
             stiffness.view_mut((o, o), (n, n)).copy_from(&(&kl * a.ea));
             damping.view_mut((o, o), (n, n)).copy_from(&(&kl * (a.ea * a.damping)));
         }
-        let points = l.beam.quadrature().into_iter().map(|(x, w)| (StationConsts::new(model, f, x), w)).collect();
-        BeamConsts { stiffness, damping, points }
+        let points: Vec<(StationConsts, f64)> = l.beam.quadrature().into_iter().map(|(x, w)| (StationConsts::new(model, f, x), w)).collect();
+        let sqrt_mass = points.iter().map(|(_, w)| ((l.mass_per_length * w).sqrt(), (l.rotary_inertia_per_length * w).sqrt())).collect();
+        BeamConsts { stiffness, damping, points, sqrt_mass }
     }
 }
 
@@ -247,7 +262,8 @@ impl<'m> Dynamics<'m> {
     /// Prepare the equations of `model`.
     pub fn new(model: &'m Model) -> Self {
         let n = model.n_coords;
-        let beams = (0..model.flexible.len()).map(|f| BeamConsts::new(model, f)).collect();
+        let beams: Vec<BeamConsts> = (0..model.flexible.len()).map(|f| BeamConsts::new(model, f)).collect();
+        let max_nf = model.flexible.iter().map(|l| l.n_dof()).max().unwrap_or(0);
         let deps = dependencies(model);
         let mut anchors = Vec::new();
         let mut muscle_anchors = Vec::with_capacity(model.muscles.len());
@@ -277,12 +293,16 @@ impl<'m> Dynamics<'m> {
             mass: DMatrix::zeros(n, n),
             forcing: DVector::zeros(n),
             udot: DVector::zeros(n),
-            vtmp: Matrix3xX::zeros(n),
-            idx: Vec::with_capacity(n),
             factor: DMatrix::zeros(n, n),
             parts: Vec::with_capacity(n),
-            agg: Vec::new(),
+            agg: Vec::with_capacity(max_nf),
             ybuf: vec![0.0; model.n_states()],
+            shortening: kinematics::Shortening::new(model),
+            six_b: Vec::with_capacity(n),
+            six_c: Vec::with_capacity(n),
+            point_v: Vec::with_capacity(n),
+            point_w: Vec::with_capacity(n),
+            point_idx: Vec::with_capacity(n),
         };
         Dynamics { model, kc: KinConsts::new(model), beams, deps, anchors, anchor_deps, muscle_anchors, contact: None, ws }
     }
@@ -392,7 +412,7 @@ impl<'m> Dynamics<'m> {
         self.fwd_kinematics(q, u);
         self.fwd_actuation(q, u, ms, inputs)?;
         self.fwd_contact()?;
-        self.fwd_assemble(q, u);
+        self.fwd_assemble(q, u, true);
         self.fwd_acceleration(inputs.prescribed)
     }
 
@@ -401,11 +421,11 @@ impl<'m> Dynamics<'m> {
     pub fn fwd_kinematics(&mut self, q: &[f64], u: &[f64]) {
         let m = self.model;
         let ws = &mut self.ws;
-        kinematics::fwd_kinematics(m, &self.kc, q, u, &mut ws.frames, &mut ws.parts);
-        for (a, fr) in self.anchors.iter().zip(ws.anchor_frames.iter_mut()) {
+        kinematics::fwd_kinematics(m, &self.kc, q, u, &mut ws.frames, &mut ws.parts, &mut ws.shortening);
+        for ((a, fr), cols) in self.anchors.iter().zip(ws.anchor_frames.iter_mut()).zip(&self.anchor_deps) {
             if let Some(sc) = &a.station {
                 fr.copy_from(&ws.frames[a.body]);
-                kinematics::apply_section(m, sc, q, u, fr, &mut ws.parts);
+                kinematics::apply_section(m, sc, q, u, &ws.shortening, fr, cols, &mut ws.parts);
             }
         }
     }
@@ -522,12 +542,19 @@ impl<'m> Dynamics<'m> {
     /// `i_p w` about the axis when given), plus the beam's elastic and damping
     /// generalized forces `−K q_f − C u_f` (weak form of eqs. 2.6–2.9), the
     /// joint torques of stage 2 and the path and contact forces.
-    pub fn fwd_assemble(&mut self, q: &[f64], u: &[f64]) {
+    ///
+    /// With `mass == false` only `f` is assembled and `M` is left untouched
+    /// (for a new `u` at an unchanged `q`); `f` is then bitwise the same as
+    /// with `mass == true` (the same operations in the same order).
+    pub fn fwd_assemble(&mut self, q: &[f64], u: &[f64], mass: bool) {
         let m = self.model;
         let ws = &mut self.ws;
-        ws.mass.fill(0.0);
-        ws.forcing.fill(0.0);
+        if mass {
+            ws.mass.as_mut_slice().fill(0.0);
+        }
+        ws.forcing.as_mut_slice().fill(0.0);
         let g = m.gravity;
+        let n = m.n_coords;
         for (k, body) in m.bodies.iter().enumerate() {
             let fr = &ws.frames[k];
             let deps = &self.deps[k];
@@ -535,28 +562,41 @@ impl<'m> Dynamics<'m> {
                 continue; // fixed to the world: no partial velocities
             }
             if body.mass > 0.0 && !deps.is_empty() {
-                // Centre of mass: V_c = V + Ω × ρ, ã_c = ã + α̃ × ρ + ω × (ω × ρ).
+                // Centre of mass: V_c = V + Ω × ρ, ã_c = ã + α̃ × ρ + ω × (ω × ρ);
+                // f_r += V_c,r·m(g − ã_c) − Ω_r·(I α̃ + ω × I ω),
+                // M_rc += [V_c; Ω]_r · [m V_c; I Ω]_c.
                 let rho = fr.rot * body.com;
-                for &c in deps {
-                    let v = col(&fr.vel_partial, c) + col(&fr.omega_partial, c).cross(&rho);
-                    set_col(&mut ws.vtmp, c, &v);
-                }
                 let acc = fr.point_remainder(&rho, &Vector3::zeros());
                 let force = body.mass * (g - acc);
-                accumulate(&mut ws.mass, &mut ws.forcing, &ws.vtmp, deps, body.mass, &force);
                 let inertia = fr.rot * body.inertia * fr.rot.transpose();
-                accumulate_rotation(&mut ws.mass, &mut ws.forcing, &mut ws.vtmp, fr, deps, &inertia);
+                let torque = -(inertia * fr.alpha_rem + fr.omega.cross(&(inertia * fr.omega)));
+                ws.six_b.clear();
+                ws.six_c.clear();
+                for &c in deps {
+                    let w = col(&fr.omega_partial, c);
+                    let v = col(&fr.vel_partial, c) + w.cross(&rho);
+                    ws.forcing[c] += v.dot(&force);
+                    ws.forcing[c] += w.dot(&torque);
+                    if mass {
+                        ws.six_b.push(six(&v, &w));
+                        ws.six_c.push(six(&(body.mass * v), &(inertia * w)));
+                    }
+                }
+                if mass {
+                    add_sym_pairs(&mut ws.mass, deps, &ws.six_b, &ws.six_c);
+                }
             }
             if let Some(f) = body.flexible {
                 let link = &m.flexible[f];
                 let bc = &self.beams[f];
                 let o = link.coord_offset;
                 let nf = link.n_dof();
-                let n = ws.mass.nrows();
-                // The beam's Gauss points, summed point by point only where the
-                // point's own flex partials enter; the carrier's speeds see the
-                // points as one deformed rigid cloud: Σ m = m, Σ m r = S,
-                // Σ m (|r|²1 − r rᵀ) = J, Σ F, Σ r × F (+ the sections' inertia).
+                let rt = fr.rot.transpose();
+                // The carrier's speeds see the Gauss points as one deformed rigid
+                // cloud: Σ m = m, Σ m r = S, Σ m (|r|²1 − r rᵀ) = J, Σ F, Σ r × F
+                // (+ the sections' inertia). The link's own speeds are summed point
+                // by point over the partials each point has (body frame: the
+                // products are rotation invariant).
                 let mut mtot = 0.0;
                 let mut s1 = Vector3::zeros();
                 let mut jm = Matrix3::zeros();
@@ -564,85 +604,95 @@ impl<'m> Dynamics<'m> {
                 let mut mom = Vector3::zeros();
                 let mut isum = Matrix3::zeros();
                 ws.agg.clear();
-                ws.agg.resize(nf, [Vector3::zeros(); 2]);
-                for (sc, wq) in &bc.points {
-                    let sp = kinematics::section_point(m, sc, q, u, &mut ws.parts);
-                    let mass = link.mass_per_length * wq;
+                ws.agg.resize(nf, [0.0; 6]);
+                for ((sc, wq), &(sm, si)) in bc.points.iter().zip(&bc.sqrt_mass) {
+                    let sp = kinematics::section_point(m, sc, q, u, &ws.shortening, &mut ws.parts);
+                    let pm = link.mass_per_length * wq;
                     // Beam particle: r = R p, V_i = V + Ω × r + R ∂ṗ/∂u_i.
                     let r = fr.rot * sp.pos;
                     let acc = fr.point_remainder(&r, &(fr.rot * sp.vel)) + fr.rot * sp.acc;
-                    let force: Vector3<f64> = mass * (g - acc);
-                    mtot += mass;
-                    s1 += mass * r;
-                    jm += mass * (Matrix3::identity() * r.norm_squared() - r * r.transpose());
+                    let force: Vector3<f64> = pm * (g - acc);
                     ftot += force;
                     mom += r.cross(&force);
-                    ws.idx.clear();
+                    // Own forcing: f_g += R v_g·F = v_g·Rᵀ F.
+                    let fb = rt * force;
                     for (gi, v) in &ws.parts {
-                        let wv = fr.rot * v;
-                        set_col(&mut ws.vtmp, *gi, &wv);
-                        ws.idx.push(*gi);
-                        let a = &mut ws.agg[*gi - o];
-                        a[0] += mass * wv;
-                        a[1] += mass * r.cross(&wv);
+                        ws.forcing[*gi] += v.dot(&fb);
                     }
-                    // Own partials (ascending, unique): V_i·V_j m and V_i·F.
-                    accumulate(&mut ws.mass, &mut ws.forcing, &ws.vtmp, &ws.idx, mass, &force);
+                    if mass {
+                        mtot += pm;
+                        s1 += pm * r;
+                        jm += pm * (Matrix3::identity() * r.norm_squared() - r * r.transpose());
+                        // Own × own: m v_g·v_h; carrier coupling Σ m v_g, Σ m p × v_g.
+                        ws.point_v.clear();
+                        ws.point_idx.clear();
+                        for (gi, v) in &ws.parts {
+                            ws.point_v.push((sm * v).into());
+                            ws.point_idx.push(*gi);
+                            let a = &mut ws.agg[gi - o];
+                            let (mv, pv) = (pm * v, pm * sp.pos.cross(v));
+                            for k in 0..3 {
+                                a[k] += mv[k];
+                                a[3 + k] += pv[k];
+                            }
+                        }
+                        add_sym_pairs(&mut ws.mass, &ws.point_idx, &ws.point_v, &ws.point_v);
+                    }
                     if link.rotary_inertia_per_length > 0.0 {
                         // The section as a thin rigid slice with inertia i_p w about its
-                        // axis e: rank one, I = i e eᵀ.
+                        // axis e: rank one, I = i e eᵀ; W_g its partial angular velocities
+                        // (e = R_s e_a needs no twist rotation).
                         let mut sr = kinematics::SectionRotation { rot: fr.rot, omega: fr.omega, alpha_rem: fr.alpha_rem };
-                        kinematics::section_rotation(m, sc, q, u, &mut sr, &mut ws.parts);
+                        kinematics::section_rotation(m, sc, q, u, &mut sr, &mut ws.parts, false);
                         let e = sr.rot * link.axis.into_inner();
                         let ip = link.rotary_inertia_per_length * wq;
                         let inertia = ip * e * e.transpose();
                         let torque = -(inertia * sr.alpha_rem + sr.omega.cross(&(inertia * sr.omega)));
-                        isum += inertia;
                         mom += torque;
-                        // Own partial angular velocities W_g (ascending, unique per field;
-                        // merge duplicates of a coordinate if any).
-                        ws.parts.sort_by_key(|p| p.0);
-                        ws.parts.dedup_by(|b, a| {
-                            if a.0 == b.0 {
-                                a.1 += b.1;
-                                true
-                            } else {
-                                false
+                        for (gr, wr) in &ws.parts {
+                            ws.forcing[*gr] += wr.dot(&torque);
+                        }
+                        if mass {
+                            isum += inertia;
+                            // Own × own: i (e·W_g)(e·W_h); carrier coupling I W_g = i (e·W_g) e.
+                            let eb = rt * e;
+                            ws.point_w.clear();
+                            ws.point_idx.clear();
+                            for (gr, wr) in &ws.parts {
+                                let ew = e.dot(wr);
+                                ws.point_w.push([si * ew]);
+                                ws.point_idx.push(*gr);
+                                let a = &mut ws.agg[gr - o];
+                                for k in 0..3 {
+                                    a[3 + k] += ip * ew * eb[k];
+                                }
                             }
-                        });
-                        let ms = ws.mass.as_mut_slice();
-                        for (k, &(gr, wr)) in ws.parts.iter().enumerate() {
-                            ws.agg[gr - o][1] += inertia * wr;
-                            ws.forcing[gr] += wr.dot(&torque);
-                            let er = ip * e.dot(&wr);
-                            for &(gc, wc) in &ws.parts[k..] {
-                                ms[gr + gc * n] += er * e.dot(&wc);
-                            }
+                            add_sym_pairs(&mut ws.mass, &ws.point_idx, &ws.point_w, &ws.point_w);
                         }
                     }
                 }
-                // Carrier × carrier: Σ m (V_r + Ω_r × r)·(V_c + Ω_c × r) + Ω_rᵀ Σ I Ω_c.
-                let jt = jm + isum;
-                {
-                    let ms = ws.mass.as_mut_slice();
-                    for (a, &rr) in deps.iter().enumerate() {
-                        let (vr, wr) = (col(&fr.vel_partial, rr), col(&fr.omega_partial, rr));
-                        ws.forcing[rr] += vr.dot(&ftot) + wr.dot(&mom);
-                        let wr_s = wr.cross(&s1);
-                        let jwr = jt * wr;
-                        for &cc in &deps[a..] {
-                            let (vc, wc) = (col(&fr.vel_partial, cc), col(&fr.omega_partial, cc));
-                            ms[rr + cc * n] += mtot * vr.dot(&vc) + vr.dot(&wc.cross(&s1)) + vc.dot(&wr_s) + wc.dot(&jwr);
-                        }
-                        // Carrier × own: V_r·Σ m R v_g + Ω_r·Σ (m r × R v_g + I W_g).
-                        for gl in 0..nf {
-                            let [a0, a1] = ws.agg[gl];
-                            let val = vr.dot(&a0) + wr.dot(&a1);
-                            let gc = o + gl;
-                            let (lo, hi) = if rr < gc { (rr, gc) } else { (gc, rr) };
-                            ms[lo + hi * n] += val;
-                        }
+                // Carrier forcing: V_r·Σ F + Ω_r·Σ (r × F + torques).
+                for &rr in deps {
+                    ws.forcing[rr] += col(&fr.vel_partial, rr).dot(&ftot) + col(&fr.omega_partial, rr).dot(&mom);
+                }
+                if mass {
+                    // Carrier × carrier: [V; Ω]_r · [m V + Ω × S; S × V + J Ω]_c, that is
+                    // Σ m (V_r + Ω_r × r)·(V_c + Ω_c × r) + Ω_rᵀ Σ I Ω_c.
+                    let jt = jm + isum;
+                    ws.six_b.clear();
+                    ws.six_c.clear();
+                    for &rr in deps {
+                        let (v, w) = (col(&fr.vel_partial, rr), col(&fr.omega_partial, rr));
+                        ws.six_b.push(six(&v, &w));
+                        ws.six_c.push(six(&(mtot * v + w.cross(&s1)), &(s1.cross(&v) + jt * w)));
                     }
+                    add_sym_pairs(&mut ws.mass, deps, &ws.six_b, &ws.six_c);
+                    // Carrier × own: [V; Ω]_r · R [Σ m v_g; Σ (m p × v_g) + Rᵀ I W_g].
+                    for a in ws.agg.iter_mut() {
+                        let (a0, a1) = (fr.rot * Vector3::new(a[0], a[1], a[2]), fr.rot * Vector3::new(a[3], a[4], a[5]));
+                        *a = six(&a0, &a1);
+                    }
+                    add_cross_pairs(&mut ws.mass, deps, &ws.six_b, o, &ws.agg);
                 }
                 let (kmat, cmat) = (&bc.stiffness, &bc.damping);
                 let qf = DVectorView::from_slice(&q[o..o + nf], nf);
@@ -652,11 +702,13 @@ impl<'m> Dynamics<'m> {
                 rows.gemv(-1.0, cmat, &uf, 1.0);
             }
         }
-        // Only the upper triangle was accumulated: mirror it.
-        let n = m.n_coords;
-        for c in 0..n {
-            for r in c + 1..n {
-                ws.mass[(r, c)] = ws.mass[(c, r)];
+        if mass {
+            // Only the upper triangle was accumulated: mirror it.
+            let ms = ws.mass.as_mut_slice();
+            for c in 0..n {
+                for r in c + 1..n {
+                    ms[r + c * n] = ms[c + r * n];
+                }
             }
         }
         for (c, t) in ws.joint_torque.iter().enumerate() {
@@ -726,7 +778,7 @@ impl<'m> Dynamics<'m> {
         self.fwd_kinematics(q, u);
         self.fwd_actuation(q, u, ms, inputs)?;
         self.fwd_contact()?;
-        self.fwd_assemble(q, u);
+        self.fwd_assemble(q, u, true);
         Ok((self.ws.mass.clone(), self.ws.forcing.clone()))
     }
 
@@ -754,6 +806,7 @@ impl<'m> Dynamics<'m> {
         let mut out = vec![(Vector3::zeros(), Vector3::zeros()); m.joints.len()];
         let mut parts = Vec::new();
         let mut scratch = self.ws.frames[0].clone();
+        let all: Vec<usize> = (0..m.n_coords).collect();
         // Ancestor joints of every body (each mass element loads all of them).
         let ancestors = |mut b: usize| {
             let mut v = Vec::new();
@@ -790,7 +843,7 @@ impl<'m> Dynamics<'m> {
             if let Some(fl) = body.flexible {
                 let link = &m.flexible[fl];
                 for (sc, wq) in &self.beams[fl].points {
-                    let sp = kinematics::section_point(m, sc, q, u, &mut parts);
+                    let sp = kinematics::section_point(m, sc, q, u, &self.ws.shortening, &mut parts);
                     let rr = fr.rot * sp.pos;
                     let rel: Vector3<f64> = parts.iter().fold(Vector3::zeros(), |acc, (gi, v)| acc + fr.rot * v * udot[*gi]);
                     let acc = v_udot + w_udot.cross(&rr) + fr.point_remainder(&rr, &(fr.rot * sp.vel)) + fr.rot * sp.acc + rel;
@@ -798,7 +851,7 @@ impl<'m> Dynamics<'m> {
                     let mut spin = Vector3::zeros();
                     if link.rotary_inertia_per_length > 0.0 {
                         scratch.copy_from(fr);
-                        kinematics::apply_section(m, sc, q, u, &mut scratch, &mut parts);
+                        kinematics::apply_section(m, sc, q, u, &self.ws.shortening, &mut scratch, &all, &mut parts);
                         let e = scratch.rot * link.axis.into_inner();
                         let inertia = link.rotary_inertia_per_length * wq * e * e.transpose();
                         let alpha_s = times(&scratch.omega_partial) + scratch.alpha_rem;
@@ -849,7 +902,7 @@ impl<'m> Dynamics<'m> {
             if let Some(f) = body.flexible {
                 let link = &m.flexible[f];
                 for (sc, wq) in &self.beams[f].points {
-                    let sp = kinematics::section_point(m, sc, q, u, &mut parts);
+                    let sp = kinematics::section_point(m, sc, q, u, &self.ws.shortening, &mut parts);
                     let r = fr.pos + fr.rot * sp.pos;
                     e.gravity -= link.mass_per_length * wq * g.dot(&r);
                 }
@@ -903,26 +956,6 @@ pub fn limit_force(law: &sinew_model::LimitLaw, q: f64, qd: f64, lower: f64, upp
     }
 }
 
-/// Rigid-body rotational share of Kane's equations for inertia `inertia`
-/// (world frame) on frame `fr`: `M[r][c] += Ω_rᵀ I Ω_c`,
-/// `f[r] −= Ω_rᵀ (I α̃ + ω × I ω)`, over the columns `idx` (ascending).
-fn accumulate_rotation(mass: &mut DMatrix<f64>, forcing: &mut DVector<f64>, vtmp: &mut Matrix3xX<f64>, fr: &FrameKin, idx: &[usize], inertia: &Matrix3<f64>) {
-    let torque = -(inertia * fr.alpha_rem + fr.omega.cross(&(inertia * fr.omega)));
-    for &c in idx {
-        let v = inertia * col(&fr.omega_partial, c);
-        set_col(vtmp, c, &v);
-    }
-    let n = mass.nrows();
-    for (a, &r) in idx.iter().enumerate() {
-        let wr = col(&fr.omega_partial, r);
-        forcing[r] += wr.dot(&torque);
-        let ms = mass.as_mut_slice();
-        for &c in &idx[a..] {
-            ms[r + c * n] += wr.dot(&col(vtmp, c));
-        }
-    }
-}
-
 /// A force `force` (world) at world point `p` of frame `fr`: its generalized
 /// force on every speed `r` in `deps` is `V_p,r · F = V_r · F + Ω_r · ((p − o) × F)`.
 pub(crate) fn apply_point_force(fr: &FrameKin, deps: &[usize], p: &Vector3<f64>, force: &Vector3<f64>, out: &mut [f64]) {
@@ -958,16 +991,55 @@ fn anchor_dependencies(model: &Model, deps: &[Vec<usize>], a: &Anchor) -> Vec<us
     d
 }
 
-/// `M[r][c] += w V_rᵀ V_c` (upper triangle, `idx` ascending) and `f[r] += V_rᵀ F`
-/// over the columns `idx` of `v`: one mass point's share of Kane's equations.
-fn accumulate(mass: &mut DMatrix<f64>, forcing: &mut DVector<f64>, v: &Matrix3xX<f64>, idx: &[usize], w: f64, force: &Vector3<f64>) {
+/// A pair of 3-vectors as one 6-vector, e.g. a partial velocity `[V; Ω]`.
+type Six = [f64; 6];
+
+/// `[a; b]`.
+#[inline]
+fn six(a: &Vector3<f64>, b: &Vector3<f64>) -> Six {
+    [a.x, a.y, a.z, b.x, b.y, b.z]
+}
+
+/// `a · b` of two `D`-vectors (two partial sums, even and odd components).
+#[inline]
+fn dot_k<const D: usize>(a: &[f64; D], b: &[f64; D]) -> f64 {
+    let (mut even, mut odd) = (0.0, 0.0);
+    for k in (0..D).step_by(2) {
+        even += a[k] * b[k];
+        if k + 1 < D {
+            odd += a[k + 1] * b[k + 1];
+        }
+    }
+    even + odd
+}
+
+/// `M[r_a][r_b] += B_a · C_b` for `a ≤ b` (`idx` ascending: the upper
+/// triangle), `C = K B` for a symmetric (spatial) inertia `K`, so that `Bᵀ K B`
+/// is symmetric: one mass element's share `Σ m V_r·V_c + Ω_r·I Ω_c` of
+/// Kane's equations.
+fn add_sym_pairs<const D: usize>(mass: &mut DMatrix<f64>, idx: &[usize], b: &[[f64; D]], c: &[[f64; D]]) {
+    debug_assert!(idx.windows(2).all(|w| w[0] < w[1]), "ascending, distinct coordinates");
+    debug_assert!(b.len() == idx.len() && c.len() == idx.len());
     let n = mass.nrows();
     let ms = mass.as_mut_slice();
-    for (a, &r) in idx.iter().enumerate() {
-        let vr = col(v, r);
-        forcing[r] += vr.dot(force);
-        for &c in &idx[a..] {
-            ms[r + c * n] += w * vr.dot(&col(v, c));
+    for (j, (&cc, cj)) in idx.iter().zip(c).enumerate() {
+        let dst = &mut ms[cc * n..(cc + 1) * n];
+        for (&r, bi) in idx[..=j].iter().zip(b) {
+            dst[r] += dot_k(bi, cj);
+        }
+    }
+}
+
+/// `M[r][o + g] += B_r · A_g` for every `r ∈ idx` and own coordinate `g`
+/// (stored in the upper triangle): the carrier × own coupling of a flexible link.
+fn add_cross_pairs(mass: &mut DMatrix<f64>, idx: &[usize], b: &[Six], o: usize, a: &[Six]) {
+    let n = mass.nrows();
+    let ms = mass.as_mut_slice();
+    for (gl, ag) in a.iter().enumerate() {
+        let gc = o + gl;
+        for (&r, br) in idx.iter().zip(b) {
+            let (lo, hi) = if r < gc { (r, gc) } else { (gc, r) };
+            ms[lo + hi * n] += dot_k(br, ag);
         }
     }
 }
@@ -1068,7 +1140,7 @@ pub fn locked_joint_modes(model: &Model, q: &[f64]) -> Result<sinew_beam::Modes,
     let mut dynamics = Dynamics::new(model);
     let (q0, u0, _) = dynamics.split(&y);
     dynamics.fwd_kinematics(q0, u0);
-    dynamics.fwd_assemble(q0, u0);
+    dynamics.fwd_assemble(q0, u0, true);
     let mass = dynamics.ws.mass.view((nj, nj), (n - nj, n - nj)).into_owned();
     let mut k = DMatrix::zeros(n - nj, n - nj);
     for (f, link) in model.flexible.iter().enumerate() {
