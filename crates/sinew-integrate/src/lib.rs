@@ -1,8 +1,8 @@
 //! Adaptive, error-controlled integration of first-order ODE systems `dy/dt = f(t, y)` for sinew.
 //!
 //! The rest of sinew only sees [`OdeSystem`], [`integrate`] and the small value types here; the
-//! solver crate underneath ([diffsol] 0.19, pure Rust, dense nalgebra matrices and LU) never
-//! leaks through the API.
+//! solver crate underneath ([diffsol] 0.19, pure Rust, dense matrices; nalgebra's or faer's
+//! LU, see "Linear algebra") never leaks through the API.
 //!
 //! # Methods
 //! * [`Method::Bdf`] (default): variable-order (1..5) BDF/NDF, the workhorse for stiff systems.
@@ -50,18 +50,98 @@
 //!   step-size floor ([`Limits::min_step`]), too many consecutive error-test or Newton failures
 //!   in one step, or more than [`Limits::max_steps`] accepted steps.
 //!
+//! # Linear algebra
+//! The implicit methods factorise the dense `dim × dim` Newton matrix (`I − hγJ` for BDF, SDIRK
+//! alike) whenever `h` or `J` changes and solve with it in every Newton iteration.
+//! [`SolverOptions::linear_algebra`] chooses what does that work ([`LinearAlgebra`]):
+//! * [`LinearAlgebra::Nalgebra`]: diffsol's nalgebra backend as it is (`NalgebraMat`,
+//!   `NalgebraVec`, `NalgebraLU`: unblocked LU with partial pivoting, column by column).
+//! * [`LinearAlgebra::Faer`]: faer's LU with partial pivoting
+//!   (`faer::linalg::lu::partial_pivoting`: recursive and blocked, the trailing updates are
+//!   matrix products on faer's SIMD kernels), run in place in diffsol's nalgebra matrix by the
+//!   private `lu::PartialPivLu` (no copy, no allocation after the first factorisation). Vectors,
+//!   the Newton-matrix assembly and the two triangular solves stay nalgebra's: below n ≈ 150
+//!   nalgebra's solves take fewer instructions than faer's (faer's set-up per call dominates).
+//! * [`LinearAlgebra::FaerBackend`]: diffsol's faer types throughout (`FaerMat`, `FaerVec`)
+//!   with the same faer LU and faer's solves.
+//! * [`LinearAlgebra::Auto`] (default): `Faer` for `dim >= FAER_MIN_DIM` (48), `Nalgebra`
+//!   below. The environment variable [`LINEAR_ALGEBRA_ENV`] (`SINEW_LINEAR_ALGEBRA`) overrides
+//!   `Auto` (for benchmarking through the `sinew` CLI); explicit choices are never overridden.
+//!
+//! [`Method::Tsit45`] factorises nothing and always runs on nalgebra, whatever the choice:
+//! faer's vector `axpy` with `beta = 0` still reads its destination (`0 · NaN = NaN`, where
+//! nalgebra's, like BLAS, overwrites it), and diffsol's explicit Runge–Kutta writes each stage
+//! with such an `axpy`, so on `FaerVec` a NaN stage of a rejected attempt poisons every retry
+//! and the step cannot back off from a region where `f` is NaN. The implicit methods write
+//! their stages otherwise and pass the NaN tests on every backend.
+//!
+//! Why not diffsol's own `FaerLU`: it calls faer's *full*-pivoting LU (unblocked: a rank-one
+//! update and a search of the whole trailing block for the pivot at every column) and
+//! allocates factors, permutations and scratch on every factorisation. Measured
+//! (`valgrind --tool=callgrind`, faer's AVX2 code path, which is also what runs natively: faer's
+//! AVX-512 kernels need its `nightly` feature) per factorisation of the arm's 144 × 144 Newton
+//! matrix: `NalgebraLU` 3.69 M instructions, `FaerLU` 4.13 M, faer's partial-pivoting LU
+//! 1.18 M (3.1× fewer); triangular solves 79 k, 92 k and (nalgebra's, with faer's factors)
+//! 78 k. On the crossover problem below `FaerLU` was slower than `NalgebraLU` in wall time at
+//! every size from 4 to 200.
+//!
+//! **Threshold.** `examples/linalg_crossover.rs` integrates a stiff, dense, forced linear
+//! system (BDF, rtol 1e-6) whose step sequence is the same on every backend, so the cost
+//! difference is the linear algebra alone. `Faer` against `Nalgebra`, one core:
+//!
+//! | n | 15 | 24 | 32 | 40 | 48 | 64 | 96 | 144 | 200 |
+//! |---|---|---|---|---|---|---|---|---|---|
+//! | instructions | +7.0 % | +1.5 % | −4.6 % | −6.9 % | −12 % | −18 % | −30 % | −39 % | −42 % |
+//! | wall time | +8.6 % | +4.5 % | +1.6 % | +2.1 % | −1.7 % | −11 % | −24 % | −31 % | −34 % |
+//! | factorisation [instr.] | 13.9 k / 8.6 k | 27.8 k / 26.7 k | 45 k / 56 k | 77 k / 100 k | 107 k / 163 k | 191 k / 359 k | 449 k / 1.13 M | 1.15 M / 3.61 M | 2.60 M / 9.37 M |
+//!
+//! (instructions: callgrind, integration only; wall: best of 11 runs, best of 3 passes, pinned
+//! to one core; factorisation: `Faer` / `Nalgebra`, the solves cost the same on both within
+//! 1 %). faer's SIMD code retires fewer instructions but more cycles per instruction at small
+//! n, so wall time breaks even later than instruction counts do: at n ≈ 45, hence
+//! `FAER_MIN_DIM = 48`. The forearm (15 states, ~2 µs per rhs) stays on nalgebra, the arm
+//! (144) goes to faer. `FaerBackend` against `Faer`: +32 % wall time at n = 15, +11 % at 48,
+//! +2 % at 96, −1.4 % at 144 and 200 (faer's per-call overhead on vectors and small solves).
+//!
+//! **Round-off.** The two LUs' factors differ in the last bits, and so do the Newton
+//! iterates. Usually this does not reach the outputs (the Newton correction is small against
+//! the state); where Newton convergence is marginal it can change a convergence decision, and
+//! from there the step sequence: on the arm at rtol 1e-3, 821 steps / 2765 rhs (`Nalgebra`)
+//! against 771 / 3466 (`Faer`), over rtol 2e-3 … 1e-5 (9 values) 39,785 rhs against 35,189;
+//! the sign of the difference varies with the tolerance. Every backend is deterministic on
+//! its own.
+//!
+//! **Scenarios** (callgrind, `sinew bench <scenario> --repeats 1 --ref-rtol 0` with
+//! `SINEW_LINEAR_ALGEBRA` set, instructions inside [`integrate_with_options`], i.e. the full
+//! and the solver-only run): the arm at rtol 1e-3, `Nalgebra` 8.55 G (242 factorisations ×
+//! 3.69 M = 10 %), `Faer` 9.50 G (246 × 1.17 M), `FaerBackend` 9.87 G: at this tolerance
+//! faer's run happens to need 25 % more rhs evaluations (more Newton failures, hence more
+//! finite-difference Jacobians of 144 rhs each), which outweighs the 0.60 G saved on
+//! factorisations. Over the nine tolerances 2e-3 … 1e-5: `Nalgebra` 115.0 G (factorisations
+//! 11.1 G), `Faer` 97.0 G (3.5 G; −16 % in all, −6.6 % from the LU alone, the rest from fewer
+//! rhs), `FaerBackend` 104.5 G. The forearm (dim 15, Auto = `Nalgebra`, rtol 3e-5, both
+//! scenarios): `Nalgebra` 0.798 G, `Faer` 0.805 G, `FaerBackend` 0.850 G.
+//!
 //! # Reproducibility
 //! No threads, no clocks, no randomness, no hash maps: the same inputs give bitwise-identical
-//! outputs and statistics.
+//! outputs and statistics for a given backend (faer runs sequentially, `faer::Par::Seq`). The
+//! backend is chosen from the options, the method, the system size and
+//! [`LINEAR_ALGEBRA_ENV`] only.
+
+mod lu;
 
 use std::cell::RefCell;
 use std::fmt;
 use std::str::FromStr;
+use std::sync::OnceLock;
 
 use diffsol::error::OdeSolverError;
+use diffsol::matrix::MatrixRef;
+use diffsol::vector::VectorRef;
 use diffsol::{
-    DiffsolError, NalgebraLU, NalgebraMat, NalgebraVec, OdeBuilder, OdeEquations, OdeSolverMethod,
-    OdeSolverState, OdeSolverStopReason, Op, Vector, VectorCommon,
+    DefaultDenseMatrix, DiffsolError, FaerMat, FaerVec, LinearSolver, Matrix, NalgebraLU,
+    NalgebraMat, NalgebraVec, OdeBuilder, OdeEquations, OdeSolverMethod, OdeSolverState,
+    OdeSolverStopReason, Op, Vector, VectorCommon,
 };
 use serde::{Deserialize, Serialize};
 
@@ -259,6 +339,134 @@ pub struct SolverOptions {
     /// skipped refresh. Applies to the implicit methods.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub jacobian_max_age: Option<usize>,
+    /// Linear-algebra backend of the implicit methods (matrices, vectors, LU). The default
+    /// [`LinearAlgebra::Auto`] picks by system size ([`FAER_MIN_DIM`]); the backends' results
+    /// differ by round-off only.
+    #[serde(skip_serializing_if = "LinearAlgebra::is_auto")]
+    pub linear_algebra: LinearAlgebra,
+}
+
+/// The linear algebra the implicit methods run on (crate doc, "Linear algebra"). Serialises as
+/// `"auto"`, `"nalgebra"`, `"faer"`, `"faer_backend"`. [`Method::Tsit45`] factorises nothing
+/// and always runs on nalgebra.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LinearAlgebra {
+    /// [`LinearAlgebra::Faer`] for systems of dimension [`FAER_MIN_DIM`] or more,
+    /// [`LinearAlgebra::Nalgebra`] below, unless the environment variable
+    /// [`LINEAR_ALGEBRA_ENV`] names a backend.
+    #[default]
+    Auto,
+    /// diffsol's nalgebra backend as it is: `NalgebraMat`, `NalgebraVec`, `NalgebraLU`
+    /// (unblocked LU with partial pivoting). The least overhead per call: fastest for small
+    /// systems.
+    Nalgebra,
+    /// faer's blocked, SIMD LU with partial pivoting, factorising in place in diffsol's
+    /// nalgebra matrix; vectors, the Newton-matrix assembly and the triangular solves stay
+    /// nalgebra's. 3.1× fewer instructions per factorisation than `Nalgebra` at n = 144:
+    /// fastest for large systems.
+    Faer,
+    /// diffsol's faer backend throughout (`FaerMat`, `FaerVec`) with the same faer LU as
+    /// [`LinearAlgebra::Faer`] (not diffsol's `FaerLU`, see the crate doc). Measured 1.4 %
+    /// faster than `Faer` at n = 144 and 200, slower below (+11 % at 48, +32 % at 15: faer's
+    /// per-call overhead on vectors and small solves); offered to run the whole solver on faer
+    /// types.
+    FaerBackend,
+}
+
+/// Smallest system dimension for which [`LinearAlgebra::Auto`] chooses
+/// [`LinearAlgebra::Faer`]: where faer's LU stops losing wall time to nalgebra's (measured
+/// crossover, crate doc "Linear algebra"; the forearm's 15 states stay on nalgebra, the arm's
+/// 144 go to faer).
+pub const FAER_MIN_DIM: usize = 48;
+
+/// Environment variable that overrides [`LinearAlgebra::Auto`] (never an explicit choice in
+/// [`SolverOptions::linear_algebra`]): `auto`, `nalgebra`, `faer` or `faer_backend`. Read once
+/// per process; meant for benchmarking the backends through programs that do not expose the
+/// option (`SINEW_LINEAR_ALGEBRA=nalgebra sinew bench ...`).
+pub const LINEAR_ALGEBRA_ENV: &str = "SINEW_LINEAR_ALGEBRA";
+
+impl LinearAlgebra {
+    /// Every choice, in declaration order.
+    pub const ALL: [LinearAlgebra; 4] = [
+        LinearAlgebra::Auto,
+        LinearAlgebra::Nalgebra,
+        LinearAlgebra::Faer,
+        LinearAlgebra::FaerBackend,
+    ];
+
+    /// The serialised name (`"auto"`, `"nalgebra"`, `"faer"`, `"faer_backend"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            LinearAlgebra::Auto => "auto",
+            LinearAlgebra::Nalgebra => "nalgebra",
+            LinearAlgebra::Faer => "faer",
+            LinearAlgebra::FaerBackend => "faer_backend",
+        }
+    }
+
+    fn is_auto(&self) -> bool {
+        *self == LinearAlgebra::Auto
+    }
+
+    /// The threshold rule alone: `self` unless it is `Auto`, then [`LinearAlgebra::Faer`] when
+    /// `dim >= FAER_MIN_DIM`, else [`LinearAlgebra::Nalgebra`]. Ignores the method and
+    /// [`LINEAR_ALGEBRA_ENV`] (see [`LinearAlgebra::resolve`]).
+    pub fn for_dim(self, dim: usize) -> LinearAlgebra {
+        match self {
+            LinearAlgebra::Auto if dim >= FAER_MIN_DIM => LinearAlgebra::Faer,
+            LinearAlgebra::Auto => LinearAlgebra::Nalgebra,
+            explicit => explicit,
+        }
+    }
+
+    /// What [`integrate_with_options`] runs for `method` on a system of dimension `dim`.
+    /// [`Method::Tsit45`]: always [`LinearAlgebra::Nalgebra`] (it factorises nothing, so faer
+    /// has nothing to speed up, and faer's vectors would keep a rejected step's NaN stage, see
+    /// the crate doc). The implicit methods: `self` unless it is `Auto`; then the backend
+    /// named by [`LINEAR_ALGEBRA_ENV`] if set, else [`LinearAlgebra::for_dim`]. Never `Auto`.
+    pub fn resolve(self, method: Method, dim: usize) -> LinearAlgebra {
+        match self {
+            _ if !method.is_implicit() => LinearAlgebra::Nalgebra,
+            LinearAlgebra::Auto => env_linear_algebra().for_dim(dim),
+            explicit => explicit,
+        }
+    }
+}
+
+impl fmt::Display for LinearAlgebra {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for LinearAlgebra {
+    type Err = String;
+    /// Accepts the serialised names, case-insensitively.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.to_ascii_lowercase().as_str() {
+            "auto" => Ok(LinearAlgebra::Auto),
+            "nalgebra" => Ok(LinearAlgebra::Nalgebra),
+            "faer" => Ok(LinearAlgebra::Faer),
+            "faer_backend" | "faer-backend" => Ok(LinearAlgebra::FaerBackend),
+            other => Err(format!(
+                "unknown linear algebra {other:?} (expected auto, nalgebra, faer or faer_backend)"
+            )),
+        }
+    }
+}
+
+/// [`LINEAR_ALGEBRA_ENV`], read once. Unset, empty or unparsable (a warning on stderr) means
+/// `Auto`.
+fn env_linear_algebra() -> LinearAlgebra {
+    static CHOICE: OnceLock<LinearAlgebra> = OnceLock::new();
+    *CHOICE.get_or_init(|| match std::env::var(LINEAR_ALGEBRA_ENV) {
+        Ok(v) if !v.trim().is_empty() => v.trim().parse().unwrap_or_else(|e| {
+            eprintln!("warning: ignoring {LINEAR_ALGEBRA_ENV}: {e}");
+            LinearAlgebra::Auto
+        }),
+        _ => LinearAlgebra::Auto,
+    })
 }
 
 impl SolverOptions {
@@ -422,95 +630,180 @@ pub fn integrate_with_options<S: OdeSystem, E>(
         .min_step
         .unwrap_or_else(|| f64::EPSILON.max(64.0 * f64::EPSILON * t0.abs().max(t_end.abs())));
 
-    let shared = RefCell::new(Shared::new(system, n));
-    let y0_owned = y0.to_vec();
-    let problem = OdeBuilder::<NalgebraMat<f64>>::new()
-        .t0(t0)
-        .rtol(tol.rtol)
-        .atol(match &options.atol {
-            Some(a) => a.clone(),
-            None => vec![tol.atol],
-        })
-        .rhs_implicit(
-            |x: &[f64], _p: &[f64], t: f64, y: &mut [f64]| shared.borrow_mut().rhs(t, x, y),
-            |x: &[f64], _p: &[f64], t: f64, v: &[f64], y: &mut [f64]| {
-                shared.borrow_mut().fd_jacobian_vector(t, x, v, y)
-            },
-        )
-        .init(
-            |_p: &[f64], _t: f64, y: &mut [f64]| y.copy_from_slice(&y0_owned),
-            n,
-        )
-        .build();
-    let mut problem = problem.map_err(|e| solver_error(t0, &e))?;
-    problem.ode_options.max_number_timesteps = limits.max_steps;
-    problem.ode_options.min_timestep = min_step;
-    if let Some(ki) = options.controller_integral_gain {
-        problem.ode_options.pi_control_integral = ki;
-    }
-    if let Some(kp) = options.controller_proportional_gain {
-        problem.ode_options.pi_control_proportional = kp;
-    }
-    if let Some(age) = options.jacobian_max_age {
-        problem.ode_options.update_rhs_jacobian_after_steps = age;
-    }
-
-    let driver = Driver {
-        shared: &shared,
-        output_times,
-        next,
+    let run = Run {
+        method,
+        tol,
+        options,
         t0,
         t_end,
-        tol,
+        min_step,
+        y0,
+        output_times,
+        next,
     };
-    let solver_stats = match method {
-        Method::Bdf => {
-            let state = problem.bdf_state::<NalgebraLU<f64>>();
-            let state = driver.check_init(state)?;
-            let state = driver.prepare_state(state);
-            let solver = problem
-                .bdf_solver::<NalgebraLU<f64>>(state)
-                .map_err(|e| solver_error(t0, &e))?;
-            driver.run(solver, &mut on_output)?
+    type FaerLu<M> = lu::PartialPivLu<M>;
+    match options.linear_algebra.resolve(method, n) {
+        LinearAlgebra::Faer => {
+            run.solve::<NalgebraMat<f64>, FaerLu<NalgebraMat<f64>>, S, E>(system, on_output)
         }
-        Method::Esdirk34 | Method::TrBdf2 => {
-            let tableau = if method == Method::Esdirk34 {
-                diffsol::Tableau::<f64>::esdirk34()
-            } else {
-                diffsol::Tableau::<f64>::tr_bdf2()
-            };
-            let state = problem.rk_state(&tableau);
-            let state = driver.check_init(state)?;
-            let state = driver.prepare_state(state);
-            let solver = problem
-                .sdirk_solver::<NalgebraLU<f64>, _>(state, tableau)
-                .map_err(|e| solver_error(t0, &e))?;
-            driver.run(solver, &mut on_output)?
+        LinearAlgebra::FaerBackend => {
+            run.solve::<FaerMat<f64>, FaerLu<FaerMat<f64>>, S, E>(system, on_output)
         }
-        Method::Tsit45 => {
-            let tableau = diffsol::Tableau::<f64>::tsit45();
-            let state = problem.rk_state(&tableau);
-            let state = driver.check_init(state)?;
-            let state = driver.prepare_state(state);
-            let solver = problem
-                .explicit_rk_solver(state, tableau)
-                .map_err(|e| solver_error(t0, &e))?;
-            driver.run(solver, &mut on_output)?
+        LinearAlgebra::Nalgebra | LinearAlgebra::Auto => {
+            run.solve::<NalgebraMat<f64>, NalgebraLU<f64>, S, E>(system, on_output)
         }
-    };
-    let op_stats = problem.eqn.rhs().statistics();
-    let shared = shared.into_inner();
-    Ok(Stats {
-        accepted_steps: solver_stats.number_of_steps,
-        rejected_steps: solver_stats.number_of_error_test_failures,
-        rhs_evaluations: shared.rhs_evaluations,
-        jacobian_rhs_evaluations: shared.jacobian_rhs_evaluations,
-        jacobian_evaluations: op_stats.number_of_matrix_evals,
-        jacobian_vector_products: shared.jacobian_vector_products,
-        linear_solver_setups: solver_stats.number_of_linear_solver_setups,
-        nonlinear_solver_iterations: solver_stats.number_of_nonlinear_solver_iterations,
-        nonlinear_solver_failures: solver_stats.number_of_nonlinear_solver_fails,
-    })
+    }
+}
+
+/// Read-only access to a (single-batch) host vector of diffsol's dense backends.
+trait HostSlice {
+    fn host_slice(&self) -> &[f64];
+}
+
+impl HostSlice for NalgebraVec<f64> {
+    fn host_slice(&self) -> &[f64] {
+        self.inner().as_slice()
+    }
+}
+
+impl HostSlice for FaerVec<f64> {
+    fn host_slice(&self) -> &[f64] {
+        self.inner().col_as_slice(0)
+    }
+}
+
+/// The validated arguments of one [`integrate_with_options`] call, after the outputs at `t0`.
+struct Run<'a> {
+    method: Method,
+    tol: &'a Tolerances,
+    options: &'a SolverOptions,
+    t0: f64,
+    t_end: f64,
+    min_step: f64,
+    y0: &'a [f64],
+    output_times: &'a [f64],
+    /// Index of the first output time after `t0`.
+    next: usize,
+}
+
+impl Run<'_> {
+    /// Build the diffsol problem on the dense backend `M` (vectors `M::V`) with linear solver
+    /// `LS`, and integrate.
+    fn solve<M, LS, S, E>(
+        self,
+        system: &mut S,
+        mut on_output: impl FnMut(f64, &[f64]) -> Result<(), E>,
+    ) -> Result<Stats, IntegrateError<E>>
+    where
+        M: Matrix<T = f64>,
+        M::V: DefaultDenseMatrix<T = f64, C = M::C> + HostSlice,
+        for<'b> &'b M::V: VectorRef<M::V>,
+        for<'b> &'b M: MatrixRef<M>,
+        LS: LinearSolver<M>,
+        S: OdeSystem,
+    {
+        let Run {
+            method,
+            tol,
+            options,
+            t0,
+            t_end,
+            min_step,
+            y0,
+            output_times,
+            next,
+        } = self;
+        let limits = &options.limits;
+        let n = y0.len();
+        let shared = RefCell::new(Shared::new(system, n));
+        let problem = OdeBuilder::<M>::new()
+            .t0(t0)
+            .rtol(tol.rtol)
+            .atol(match &options.atol {
+                Some(a) => a.clone(),
+                None => vec![tol.atol],
+            })
+            .rhs_implicit(
+                |x: &[f64], _p: &[f64], t: f64, y: &mut [f64]| shared.borrow_mut().rhs(t, x, y),
+                |x: &[f64], _p: &[f64], t: f64, v: &[f64], y: &mut [f64]| {
+                    shared.borrow_mut().fd_jacobian_vector(t, x, v, y)
+                },
+            )
+            .init(
+                |_p: &[f64], _t: f64, y: &mut [f64]| y.copy_from_slice(y0),
+                n,
+            )
+            .build();
+        let mut problem = problem.map_err(|e| solver_error(t0, &e))?;
+        problem.ode_options.max_number_timesteps = limits.max_steps;
+        problem.ode_options.min_timestep = min_step;
+        if let Some(ki) = options.controller_integral_gain {
+            problem.ode_options.pi_control_integral = ki;
+        }
+        if let Some(kp) = options.controller_proportional_gain {
+            problem.ode_options.pi_control_proportional = kp;
+        }
+        if let Some(age) = options.jacobian_max_age {
+            problem.ode_options.update_rhs_jacobian_after_steps = age;
+        }
+
+        let driver = Driver {
+            shared: &shared,
+            output_times,
+            next,
+            t0,
+            t_end,
+            tol,
+        };
+        let solver_stats = match method {
+            Method::Bdf => {
+                let state = problem.bdf_state::<LS>();
+                let state = driver.check_init(state)?;
+                let state = driver.prepare_state(state);
+                let solver = problem
+                    .bdf_solver::<LS>(state)
+                    .map_err(|e| solver_error(t0, &e))?;
+                driver.run(solver, &mut on_output)?
+            }
+            Method::Esdirk34 | Method::TrBdf2 => {
+                let tableau = if method == Method::Esdirk34 {
+                    diffsol::Tableau::<f64>::esdirk34()
+                } else {
+                    diffsol::Tableau::<f64>::tr_bdf2()
+                };
+                let state = problem.rk_state(&tableau);
+                let state = driver.check_init(state)?;
+                let state = driver.prepare_state(state);
+                let solver = problem
+                    .sdirk_solver::<LS, _>(state, tableau)
+                    .map_err(|e| solver_error(t0, &e))?;
+                driver.run(solver, &mut on_output)?
+            }
+            Method::Tsit45 => {
+                let tableau = diffsol::Tableau::<f64>::tsit45();
+                let state = problem.rk_state(&tableau);
+                let state = driver.check_init(state)?;
+                let state = driver.prepare_state(state);
+                let solver = problem
+                    .explicit_rk_solver(state, tableau)
+                    .map_err(|e| solver_error(t0, &e))?;
+                driver.run(solver, &mut on_output)?
+            }
+        };
+        let op_stats = problem.eqn.rhs().statistics();
+        let shared = shared.into_inner();
+        Ok(Stats {
+            accepted_steps: solver_stats.number_of_steps,
+            rejected_steps: solver_stats.number_of_error_test_failures,
+            rhs_evaluations: shared.rhs_evaluations,
+            jacobian_rhs_evaluations: shared.jacobian_rhs_evaluations,
+            jacobian_evaluations: op_stats.number_of_matrix_evals,
+            jacobian_vector_products: shared.jacobian_vector_products,
+            linear_solver_setups: solver_stats.number_of_linear_solver_setups,
+            nonlinear_solver_iterations: solver_stats.number_of_nonlinear_solver_iterations,
+            nonlinear_solver_failures: solver_stats.number_of_nonlinear_solver_fails,
+        })
+    }
 }
 
 fn validate<E>(
@@ -817,7 +1110,7 @@ struct Driver<'r, 's, 'o, S: OdeSystem> {
 impl<S: OdeSystem> Driver<'_, '_, '_, S> {
     /// After diffsol created the initial state (it evaluates f(t0, y0)): fail on rhs errors and
     /// non-finite f(t0, y0).
-    fn check_init<St: OdeSolverState<NalgebraVec<f64>>, E>(
+    fn check_init<V: Vector<T = f64> + HostSlice, St: OdeSolverState<V>, E>(
         &self,
         state: Result<St, DiffsolError>,
     ) -> Result<St, IntegrateError<E>> {
@@ -826,7 +1119,13 @@ impl<S: OdeSystem> Driver<'_, '_, '_, S> {
             return Err(IntegrateError::Rhs { t, message });
         }
         let state = state.map_err(|e| solver_error(self.t0, &e))?;
-        if let Some(i) = (0..state.as_ref().dy.len()).find(|&i| !state.as_ref().dy[i].is_finite()) {
+        if let Some(i) = state
+            .as_ref()
+            .dy
+            .host_slice()
+            .iter()
+            .position(|v| !v.is_finite())
+        {
             return Err(IntegrateError::NonFinite {
                 t: self.t0,
                 component: i,
@@ -838,7 +1137,7 @@ impl<S: OdeSystem> Driver<'_, '_, '_, S> {
     }
 
     /// Apply `initial_step` and `max_step` to the first step.
-    fn prepare_state<St: OdeSolverState<NalgebraVec<f64>>>(&self, mut state: St) -> St {
+    fn prepare_state<V: Vector<T = f64>, St: OdeSolverState<V>>(&self, mut state: St) -> St {
         let mut h = self.tol.initial_step.unwrap_or(state.as_ref().h);
         if let Some(hmax) = self.tol.max_step {
             h = h.min(hmax);
@@ -856,12 +1155,12 @@ impl<S: OdeSystem> Driver<'_, '_, '_, S> {
         on_output: &mut impl FnMut(f64, &[f64]) -> Result<(), E>,
     ) -> Result<diffsol::ode_solver::OdeSolverStatistics, IntegrateError<E>>
     where
-        Eqn: OdeEquations<T = f64, V = NalgebraVec<f64>> + 'a,
+        Eqn: OdeEquations<T = f64> + 'a,
+        Eqn::V: HostSlice,
         Sv: OdeSolverMethod<'a, Eqn>,
     {
         let n_out = self.output_times.len();
-        let mut ybuf =
-            NalgebraVec::<f64>::zeros(solver.state().y.len(), *solver.state().y.context());
+        let mut ybuf = Eqn::V::zeros(solver.state().y.len(), solver.state().y.context().clone());
         solver
             .set_stop_time(self.t_end)
             .map_err(|e| solver_error(self.t0, &e))?;
@@ -896,8 +1195,13 @@ impl<S: OdeSystem> Driver<'_, '_, '_, S> {
                 }
             };
             let t_now = solver.state().t;
-            let y = solver.state().y;
-            if let Some(i) = (0..y.len()).find(|&i| !y[i].is_finite()) {
+            if let Some(i) = solver
+                .state()
+                .y
+                .host_slice()
+                .iter()
+                .position(|v| !v.is_finite())
+            {
                 return Err(IntegrateError::NonFinite {
                     t: t_now,
                     component: i,
@@ -916,13 +1220,13 @@ impl<S: OdeSystem> Driver<'_, '_, '_, S> {
             while self.next < n_out && self.output_times[self.next] <= t_now {
                 let to = self.output_times[self.next];
                 if to == t_now {
-                    let y = solver.state().y;
-                    on_output(to, y.inner().as_slice()).map_err(IntegrateError::Output)?;
+                    let y = solver.state().y.host_slice();
+                    on_output(to, y).map_err(IntegrateError::Output)?;
                 } else {
                     solver
                         .interpolate_inplace(to, &mut ybuf)
                         .map_err(|e| solver_error(t_now, &e))?;
-                    on_output(to, ybuf.inner().as_slice()).map_err(IntegrateError::Output)?;
+                    on_output(to, ybuf.host_slice()).map_err(IntegrateError::Output)?;
                 }
                 self.next += 1;
             }
