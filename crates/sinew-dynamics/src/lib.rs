@@ -136,7 +136,6 @@ pub struct Workspace {
     forcing_body: DVector<f64>,
     /// Scratch of stage 5 with prescribed coordinates.
     ud: DVector<f64>,
-    rhs_buf: DVector<f64>,
     free: Vec<usize>,
     bf: DVector<f64>,
     /// Which stage results still hold for the last evaluated `(q, u)`.
@@ -346,7 +345,6 @@ impl<'m> Dynamics<'m> {
             chol: None,
             forcing_body: DVector::zeros(n),
             ud: DVector::zeros(n),
-            rhs_buf: DVector::zeros(n),
             free: Vec::with_capacity(n),
             bf: DVector::zeros(0),
             cache: EvalCache::default(),
@@ -864,9 +862,11 @@ impl<'m> Dynamics<'m> {
                 ws.free.extend((0..n).filter(|&c| !prescribed.iter().any(|p| p.coord == c)));
                 let nf = ws.free.len();
                 buf.resize_mut(nf, nf, 0.0);
+                let (ms, bs) = (ws.mass.as_slice(), buf.as_mut_slice());
                 for (b, &c) in ws.free.iter().enumerate() {
-                    for (a, &r) in ws.free.iter().enumerate() {
-                        buf[(a, b)] = ws.mass[(r, c)];
+                    let (dst, src) = (&mut bs[b * nf..(b + 1) * nf], &ms[c * n..(c + 1) * n]);
+                    for (d, &r) in dst.iter_mut().zip(&ws.free) {
+                        *d = src[r];
                     }
                 }
             }
@@ -879,25 +879,34 @@ impl<'m> Dynamics<'m> {
             chol.solve_mut(&mut ws.udot);
             return Ok(());
         }
-        // M_ff u̇_f = f_f − M_fd u̇_d, then the drive forces M_d· u̇ − f_d.
+        // M_ff u̇_f = f_f − M_fd u̇_d (only the driven columns of M), then the
+        // drive forces M_d· u̇ − f_d (only the driven rows).
+        let ms = ws.mass.as_slice();
+        ws.bf.resize_vertically_mut(ws.free.len(), 0.0);
+        for (b, &r) in ws.bf.iter_mut().zip(&ws.free) {
+            *b = ws.forcing[r];
+        }
+        for p in prescribed {
+            let col = &ms[p.coord * n..(p.coord + 1) * n];
+            for (b, &r) in ws.bf.iter_mut().zip(&ws.free) {
+                *b -= col[r] * p.udot;
+            }
+        }
+        chol.solve_mut(&mut ws.bf);
         ws.ud.fill(0.0);
         for p in prescribed {
             ws.ud[p.coord] = p.udot;
         }
-        ws.rhs_buf.copy_from(&ws.forcing);
-        ws.rhs_buf.gemv(-1.0, &ws.mass, &ws.ud, 1.0);
-        ws.bf.resize_vertically_mut(ws.free.len(), 0.0);
-        for (a, &r) in ws.free.iter().enumerate() {
-            ws.bf[a] = ws.rhs_buf[r];
+        for (&b, &r) in ws.bf.iter().zip(&ws.free) {
+            ws.ud[r] = b;
         }
-        chol.solve_mut(&mut ws.bf);
-        for (a, &r) in ws.free.iter().enumerate() {
-            ws.ud[r] = ws.bf[a];
-        }
-        ws.rhs_buf.copy_from(&ws.forcing);
-        ws.rhs_buf.gemv(1.0, &ws.mass, &ws.ud, -1.0);
         ws.drive_force.clear();
-        ws.drive_force.extend(prescribed.iter().map(|p| ws.rhs_buf[p.coord]));
+        for p in prescribed {
+            // M is symmetric: row d is column d.
+            let col = &ms[p.coord * n..(p.coord + 1) * n];
+            let md_ud: f64 = col.iter().zip(ws.ud.iter()).map(|(m, v)| m * v).sum();
+            ws.drive_force.push(md_ud - ws.forcing[p.coord]);
+        }
         ws.udot.copy_from(&ws.ud);
         Ok(())
     }
