@@ -163,12 +163,7 @@ pub struct StationConsts {
     pub bend: ShapeRow,
     /// Hat-function row at `x` (twist and stretch).
     pub lin: LinearRow,
-    /// `G(x) = ∫₀ˣ N'N'ᵀ` if the link keeps the shortening of its bent axis.
-    pub gram: Option<DMatrix<f64>>,
-    /// `G(x)` vanishes outside its leading `gram_dim × gram_dim` block (the
-    /// dofs of the elements up to `x`).
-    pub gram_dim: usize,
-    /// With the shortening: the element-local part `L(x) = ∫_{x_e}^x N'N'ᵀ`
+    /// If the link keeps the shortening of its bent axis: the element-local part `L(x) = ∫_{x_e}^x N'N'ᵀ`
     /// of `G(x) = G(x_e) + L(x)`, `x_e` the start of the element of `x`
     /// (the node sums `G(x_e) q` etc. are per evaluation, [`Shortening`]).
     pub gram_local: Option<GramBlock>,
@@ -181,18 +176,15 @@ impl StationConsts {
         let x = x.clamp(0.0, link.beam.length());
         let bend = link.beam.shape(x);
         let e = bend.element();
-        let gram = link.geometric_stiffening.then(|| link.beam.slope_gram(x));
-        let gram_local = gram.as_ref().map(|g| {
+        let gram_local = link.geometric_stiffening.then(|| {
             let ge = link.beam.slope_gram(e as f64 * link.beam.element_length());
-            GramBlock::difference(&link.beam, e, &ge, g)
+            GramBlock::difference(&link.beam, e, &ge, &link.beam.slope_gram(x))
         });
         StationConsts {
             flex,
             x,
             bend,
             lin: link.beam.linear_shape(x),
-            gram,
-            gram_dim: (2 * (e + 1)).min(link.beam.n_dof()),
             gram_local,
         }
     }

@@ -267,8 +267,9 @@ pub fn section_pose(model: &Model, f: usize, x: f64, q: &[f64]) -> (Vector3<f64>
             slope += e.dn * q[b + e.dof];
         }
         pos += w * dir;
-        if let Some(g) = &sc.gram {
-            let qs = nalgebra::DVectorView::from_slice(&q[b..b + nb], nb);
+        if link.geometric_stiffening {
+            // Shortening of the bent axis, ½ qᵀ G(x) q, G(x) = ∫₀ˣ N'N'ᵀ.
+            let (g, qs) = (link.beam.slope_gram(sc.x), nalgebra::DVectorView::from_slice(&q[b..b + nb], nb));
             pos -= 0.5 * qs.dot(&(g * qs)) * ea;
         }
         rot *= Rotation3::from_axis_angle(&Unit::new_normalize(raxis), slope).into_inner();
