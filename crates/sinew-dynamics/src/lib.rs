@@ -28,6 +28,7 @@
 #![warn(missing_docs)]
 
 pub mod contact;
+mod jacobian;
 pub mod kinematics;
 pub mod linearize;
 
@@ -156,6 +157,12 @@ pub struct Workspace {
     point_v: Vec<[f64; 3]>,
     point_w: Vec<[f64; 1]>,
     point_idx: Vec<usize>,
+    /// `stiff_jacobian` scratch: the base rates, `∂f/∂y` (n × n_states), a muscle's `ρ`.
+    jac_dydt: Vec<f64>,
+    jac_force: DMatrix<f64>,
+    jac_rho: Vec<f64>,
+    jac_y: Vec<f64>,
+    jac_f: Vec<f64>,
 }
 
 /// What the last successful [`Dynamics::derivatives`] left valid.
@@ -357,6 +364,11 @@ impl<'m> Dynamics<'m> {
             point_v: Vec::with_capacity(n),
             point_w: Vec::with_capacity(n),
             point_idx: Vec::with_capacity(n),
+            jac_dydt: Vec::new(),
+            jac_force: DMatrix::zeros(0, 0),
+            jac_rho: Vec::new(),
+            jac_y: Vec::new(),
+            jac_f: Vec::new(),
         };
         Dynamics { model, kc: KinConsts::new(model), beams, deps, anchors, anchor_deps, muscle_anchors, contact: None, ws }
     }

@@ -23,6 +23,15 @@
 //! when `h` changes by more than 30 %, re-evaluating `J` at most every 50 steps or after a Newton
 //! convergence failure), so `J` is **not** recomputed every step.
 //!
+//! With [`SolverOptions::jacobian`] = [`JacobianSource::System`] the system's own
+//! [`OdeSystem::jacobian`] is asked first, once per point, and its columns are served to
+//! diffsol; where it declines (`Ok(false)`) that Jacobian is formed by finite differences as
+//! above. It may be an approximation: Newton's converged value depends on `f` alone, so a
+//! Jacobian that keeps the stiff terms costs at most extra iterations. diffsol's BDF is
+//! sensitive to that, though (`tests/system_jacobian.rs`: on a stiff oscillator at rtol 1e-8,
+//! the stiffness 10 % off took 2.5× the steps, with 743 Newton failures instead of 4), so the
+//! approximation should be within a few per cent in the stiff directions.
+//!
 //! # Options
 //! [`integrate_with_options`] takes a [`SolverOptions`]: per-component absolute tolerances
 //! (the state often mixes radians, millimetre deflections and speeds), the step-size
@@ -155,6 +164,17 @@ pub trait OdeSystem {
     fn dim(&self) -> usize;
     /// Write `f(t, y)` into `dydt`. May fail (e.g. a singular mass matrix).
     fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), RhsError>;
+    /// Optionally write the system's own Jacobian `∂f/∂y` at `(t, y)` into `jac`
+    /// (column-major, `dim × dim`, overwrite every entry) and return `Ok(true)`; return
+    /// `Ok(false)` to have the integrator form it by finite differences at this point
+    /// (the default). The Jacobian only drives the implicit methods' Newton iteration, whose
+    /// converged value is fixed by `rhs` alone, so it may be an approximation that keeps the
+    /// stiff terms: a worse one costs Newton iterations, never accuracy. Used when
+    /// [`SolverOptions::jacobian`] is [`JacobianSource::System`].
+    fn jacobian(&mut self, t: f64, y: &[f64], jac: &mut [f64]) -> Result<bool, RhsError> {
+        let _ = (t, y, jac);
+        Ok(false)
+    }
 }
 
 impl<S: OdeSystem + ?Sized> OdeSystem for &mut S {
@@ -163,6 +183,32 @@ impl<S: OdeSystem + ?Sized> OdeSystem for &mut S {
     }
     fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), RhsError> {
         (**self).rhs(t, y, dydt)
+    }
+    fn jacobian(&mut self, t: f64, y: &[f64], jac: &mut [f64]) -> Result<bool, RhsError> {
+        (**self).jacobian(t, y, jac)
+    }
+}
+
+/// Where the implicit methods' Jacobian `∂f/∂y` comes from ([`SolverOptions::jacobian`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JacobianSource {
+    /// One-sided finite differences of [`OdeSystem::rhs`], `dim` calls per Jacobian (see
+    /// "Jacobian" in the crate docs).
+    #[default]
+    FiniteDifference,
+    /// [`OdeSystem::jacobian`], falling back to finite differences wherever it returns
+    /// `Ok(false)`.
+    System,
+}
+
+impl JacobianSource {
+    /// The name used in scenario files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            JacobianSource::FiniteDifference => "finite_difference",
+            JacobianSource::System => "system",
+        }
     }
 }
 
@@ -339,6 +385,9 @@ pub struct SolverOptions {
     /// skipped refresh. Applies to the implicit methods.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub jacobian_max_age: Option<usize>,
+    /// Where the implicit methods' Jacobian comes from (default: finite differences).
+    #[serde(skip_serializing_if = "is_default_jacobian")]
+    pub jacobian: JacobianSource,
     /// Linear-algebra backend of the implicit methods (matrices, vectors, LU). The default
     /// [`LinearAlgebra::Auto`] picks by system size ([`FAER_MIN_DIM`]); the backends' results
     /// differ by round-off only.
@@ -469,6 +518,10 @@ fn env_linear_algebra() -> LinearAlgebra {
     })
 }
 
+fn is_default_jacobian(j: &JacobianSource) -> bool {
+    *j == JacobianSource::FiniteDifference
+}
+
 impl SolverOptions {
     /// The controller and Jacobian settings measured to help on the forearm scenarios with
     /// BDF (`controller_integral_gain = 0.3`, `jacobian_max_age = 200`; about half the rejected
@@ -499,6 +552,10 @@ pub struct Stats {
     pub jacobian_evaluations: usize,
     /// Finite-difference Jacobian-vector products.
     pub jacobian_vector_products: usize,
+    /// Jacobians supplied by [`OdeSystem::jacobian`] (a full Jacobian each; those it declined
+    /// are formed by finite differences and counted in `jacobian_rhs_evaluations`).
+    #[serde(default)]
+    pub system_jacobians: usize,
     /// LU factorisations of the iteration matrix (a new `h` with the same `J` counts too).
     pub linear_solver_setups: usize,
     /// Newton iterations, summed over all stages and steps.
@@ -715,7 +772,9 @@ impl Run<'_> {
         } = self;
         let limits = &options.limits;
         let n = y0.len();
-        let shared = RefCell::new(Shared::new(system, n));
+        let mut shared = Shared::new(system, n);
+        shared.use_system_jacobian = options.jacobian == JacobianSource::System;
+        let shared = RefCell::new(shared);
         let problem = OdeBuilder::<M>::new()
             .t0(t0)
             .rtol(tol.rtol)
@@ -726,7 +785,7 @@ impl Run<'_> {
             .rhs_implicit(
                 |x: &[f64], _p: &[f64], t: f64, y: &mut [f64]| shared.borrow_mut().rhs(t, x, y),
                 |x: &[f64], _p: &[f64], t: f64, v: &[f64], y: &mut [f64]| {
-                    shared.borrow_mut().fd_jacobian_vector(t, x, v, y)
+                    shared.borrow_mut().jacobian_vector(t, x, v, y)
                 },
             )
             .init(
@@ -799,6 +858,7 @@ impl Run<'_> {
             jacobian_rhs_evaluations: shared.jacobian_rhs_evaluations,
             jacobian_evaluations: op_stats.number_of_matrix_evals,
             jacobian_vector_products: shared.jacobian_vector_products,
+            system_jacobians: shared.system_jacobians,
             linear_solver_setups: solver_stats.number_of_linear_solver_setups,
             nonlinear_solver_iterations: solver_stats.number_of_nonlinear_solver_iterations,
             nonlinear_solver_failures: solver_stats.number_of_nonlinear_solver_fails,
@@ -940,6 +1000,16 @@ struct Shared<'s, S: OdeSystem> {
     /// Scratch: perturbed state and its rhs.
     xp: Vec<f64>,
     fp: Vec<f64>,
+    /// Ask the system for its Jacobian ([`JacobianSource::System`]).
+    use_system_jacobian: bool,
+    system_jacobians: usize,
+    /// The point `(jac_t, jac_x)` the system was last asked about, and its answer: the
+    /// Jacobian in `jac` (column-major) if `jac_model`, else finite differences there.
+    jac_valid: bool,
+    jac_model: bool,
+    jac_t: f64,
+    jac_x: Vec<f64>,
+    jac: Vec<f64>,
 }
 
 impl<'s, S: OdeSystem> Shared<'s, S> {
@@ -957,6 +1027,58 @@ impl<'s, S: OdeSystem> Shared<'s, S> {
             base_f: vec![0.0; n],
             xp: vec![0.0; n],
             fp: vec![0.0; n],
+            use_system_jacobian: false,
+            system_jacobians: 0,
+            jac_valid: false,
+            jac_model: false,
+            jac_t: 0.0,
+            jac_x: vec![0.0; n],
+            jac: Vec::new(),
+        }
+    }
+
+    /// The Jacobian-vector product closure handed to diffsol: from the system's own Jacobian
+    /// where it provides one at `(t, x)` (asked once per point, then served column by column),
+    /// else [`Self::fd_jacobian_vector`].
+    fn jacobian_vector(&mut self, t: f64, x: &[f64], v: &[f64], out: &mut [f64]) {
+        if !self.use_system_jacobian {
+            return self.fd_jacobian_vector(t, x, v, out);
+        }
+        let same = self.jac_valid && self.jac_t.to_bits() == t.to_bits() && same_bits(&self.jac_x, x);
+        if !same {
+            self.jac_valid = false;
+            if self.fatal.is_some() {
+                out.fill(f64::NAN);
+                return;
+            }
+            let n = x.len();
+            self.jac.resize(n * n, 0.0);
+            match self.system.jacobian(t, x, &mut self.jac) {
+                Ok(model) => {
+                    self.jac_model = model && self.jac.iter().all(|v| v.is_finite());
+                    self.system_jacobians += usize::from(self.jac_model);
+                }
+                Err(e) => {
+                    self.fatal = Some((t, e.message));
+                    out.fill(f64::NAN);
+                    return;
+                }
+            }
+            self.jac_valid = true;
+            self.jac_t = t;
+            self.jac_x.copy_from_slice(x);
+        }
+        if !self.jac_model {
+            return self.fd_jacobian_vector(t, x, v, out);
+        }
+        let n = x.len();
+        out.fill(0.0);
+        for (j, &vj) in v.iter().enumerate() {
+            if vj != 0.0 {
+                for (o, &a) in out.iter_mut().zip(&self.jac[j * n..(j + 1) * n]) {
+                    *o += a * vj;
+                }
+            }
         }
     }
 
@@ -1265,4 +1387,9 @@ fn map_step_error<E>(
         },
         other => solver_error(t_state, other),
     }
+}
+
+/// Bitwise equality of two slices of the same length.
+fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
 }

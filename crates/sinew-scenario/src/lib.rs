@@ -208,6 +208,43 @@ pub struct IntegratorSettings {
     pub atol: f64,
     /// Largest step \[s\] (> 0), if limited.
     pub max_step: Option<f64>,
+    /// Where the implicit methods' Newton Jacobian comes from (default `model`).
+    pub jacobian: JacobianName,
+}
+
+/// The Jacobian of the implicit methods, by the name used in scenario files.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Deserialize)]
+pub enum JacobianName {
+    /// `model`: the dynamics' own stiff linearization (`Dynamics::stiff_jacobian`: bone
+    /// stiffness and damping, tendon stiffness through the paths, passive moments, joint stops,
+    /// muscle dynamics), finite differences where a contact is active.
+    #[default]
+    #[serde(rename = "model")]
+    Model,
+    /// `finite_difference`: one rhs evaluation per state component.
+    #[serde(rename = "finite_difference")]
+    FiniteDifference,
+}
+
+impl std::str::FromStr for JacobianName {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "model" => Ok(Self::Model),
+            "finite_difference" => Ok(Self::FiniteDifference),
+            _ => Err(format!("expected `model` or `finite_difference`, found `{s}`")),
+        }
+    }
+}
+
+impl JacobianName {
+    /// The name used in scenario files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Model => "model",
+            Self::FiniteDifference => "finite_difference",
+        }
+    }
 }
 
 impl Default for IntegratorSettings {
@@ -217,6 +254,7 @@ impl Default for IntegratorSettings {
             rtol: DEFAULT_RTOL,
             atol: DEFAULT_ATOL,
             max_step: None,
+            jacobian: JacobianName::Model,
         }
     }
 }
@@ -792,6 +830,7 @@ impl Checker {
             rtol,
             atol,
             max_step,
+            jacobian: raw.jacobian.unwrap_or_default(),
         })
     }
 

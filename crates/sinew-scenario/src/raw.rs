@@ -195,7 +195,7 @@ pub(crate) struct RawCsv {
 #[derive(Debug, Default, Deserialize)]
 #[serde(
     deny_unknown_fields,
-    expecting = "an integrator mapping { method, rtol, atol, max_step }"
+    expecting = "an integrator mapping { method, rtol, atol, max_step, jacobian }"
 )]
 pub(crate) struct RawIntegrator {
     #[serde(default)]
@@ -206,6 +206,8 @@ pub(crate) struct RawIntegrator {
     pub atol: Option<f64>,
     #[serde(default)]
     pub max_step: Option<f64>,
+    #[serde(default)]
+    pub jacobian: Option<crate::JacobianName>,
 }
 
 // ---------------------------------------------------------------------------

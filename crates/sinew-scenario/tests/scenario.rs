@@ -5,7 +5,7 @@ use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
 use sinew_scenario::{
-    Excitation, FlexInit, IntegratorSettings, MethodName, NameKind, ScenarioError, Table, load,
+    Excitation, FlexInit, IntegratorSettings, JacobianName, MethodName, NameKind, ScenarioError, Table, load,
     load_from_str,
 };
 
@@ -116,7 +116,8 @@ fn ballistic_scenario_parses() {
             method: MethodName::Bdf,
             rtol: 1e-6,
             atol: 1e-8,
-            max_step: None
+            max_step: None,
+            jacobian: JacobianName::Model,
         }
     );
     assert_eq!(s.gravity, None);
@@ -199,6 +200,7 @@ integrator:
   rtol: 1.0e-4
   atol: 1.0e-6
   max_step: 0.01
+  jacobian: finite_difference
 gravity: [0, -9.81, 0]
 extra_joint_torques: { elbow: -1.5 }
 ";
@@ -218,6 +220,7 @@ extra_joint_torques: { elbow: -1.5 }
     assert_eq!(s.initial_state.muscles["biceps"].activation, 0.01);
     assert_eq!(s.integrator.method, MethodName::Tsit45);
     assert_eq!(s.integrator.max_step, Some(0.01));
+    assert_eq!(s.integrator.jacobian, JacobianName::FiniteDifference);
     assert_eq!(s.gravity, Some([0.0, -9.81, 0.0]));
     assert_eq!(s.extra_joint_torques["elbow"], -1.5);
 
@@ -266,7 +269,7 @@ extra_joint_torques: { elbow: -1.5 }
         vec![
             ("initial_state.joints.elbow".to_string(), Some(9)),
             ("initial_state.joints.wrist".to_string(), Some(10)),
-            ("extra_joint_torques.elbow".to_string(), Some(26)),
+            ("extra_joint_torques.elbow".to_string(), Some(27)),
         ]
     );
     let m: Vec<(String, Option<usize>)> = s
@@ -279,6 +282,7 @@ extra_joint_torques: { elbow: -1.5 }
     assert!(m.contains(&("initial_state.muscles.biceps".to_string(), Some(13))));
     assert_eq!(s.locate("excitations.biceps.step.end"), Some(15));
     assert_eq!(s.locate("integrator.max_step"), Some(24));
+    assert_eq!(s.locate("integrator.jacobian"), Some(25));
 }
 
 #[test]
@@ -513,6 +517,13 @@ fn unknown_integrator_method() {
         "`bdf`, `esdirk34`, `tr_bdf2`, `trbdf2`, `tsit45`",
         "`rk4`",
     );
+}
+
+#[test]
+fn unknown_jacobian() {
+    let e = err(&replace_line(10, "  method: bdf\n  jacobian: sparse"));
+    assert!(matches!(e, ScenarioError::UnknownVariant { .. }), "{e:?}");
+    check(&e, 11, "integrator.jacobian", "`model` or `finite_difference`", "`sparse`");
 }
 
 #[test]

@@ -35,6 +35,8 @@ pub struct BenchRow {
     pub scenario: String,
     /// Integration method.
     pub method: String,
+    /// Newton Jacobian (`model` or `finite_difference`).
+    pub jacobian: String,
     /// Relative tolerance.
     pub rtol: f64,
     /// Absolute tolerance (per unit of each component's characteristic scale).
@@ -70,11 +72,15 @@ pub struct BenchOptions {
     pub ref_rtol: Option<f64>,
     /// Evaluations per batch for the rhs-cost measurement; 0: not measured.
     pub rhs_cost: usize,
+    /// Override the scenarios' integration method (the reference run included).
+    pub method: Option<sinew_scenario::MethodName>,
+    /// Override the scenarios' Newton Jacobian (the reference run included).
+    pub jacobian: Option<sinew_scenario::JacobianName>,
 }
 
 impl Default for BenchOptions {
     fn default() -> Self {
-        BenchOptions { ref_rtol: Some(1e-10), rhs_cost: 0 }
+        BenchOptions { ref_rtol: Some(1e-10), rhs_cost: 0, method: None, jacobian: None }
     }
 }
 
@@ -89,7 +95,13 @@ pub fn bench(
     let tmp = std::env::temp_dir().join(format!("sinew-bench-{}", std::process::id()));
     let mut rows = Vec::new();
     for path in scenarios {
-        let (scenario, model) = crate::run::load(path)?;
+        let (mut scenario, model) = crate::run::load(path)?;
+        if let Some(m) = options.method {
+            scenario.integrator.method = m;
+        }
+        if let Some(j) = options.jacobian {
+            scenario.integrator.jacobian = j;
+        }
         let joint_cols: Vec<String> =
             model.joints.iter().filter(|j| j.coord.is_some()).map(|j| format!("{}.q", j.name)).collect();
         let run_with = |sc: &Scenario, dir: &str| -> anyhow::Result<(f64, crate::run::RunReport)> {
@@ -153,6 +165,7 @@ pub fn bench(
             rows.push(BenchRow {
                 scenario: path.display().to_string(),
                 method: report.summary.integrator.method.clone(),
+                jacobian: report.summary.integrator.jacobian.clone(),
                 rtol: sc.integrator.rtol,
                 atol: sc.integrator.atol,
                 steps: report.summary.integrator.stats.accepted_steps,
@@ -173,16 +186,17 @@ pub fn bench(
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{:<34} {:>6} {:>8} {:>8} {:>7} {:>7} {:>10} {:>10} {:>10} {:>10} {:>11} {:>4} {:>4} {:>10}",
-        "scenario", "method", "rtol", "atol", "steps", "rhs", "full [ms]", "full RTF", "solver[ms]", "solver RTF", "err [rad]",
+        "{:<34} {:>8} {:>6} {:>8} {:>8} {:>7} {:>7} {:>10} {:>10} {:>10} {:>10} {:>11} {:>4} {:>4} {:>10}",
+        "scenario", "method", "jac", "rtol", "atol", "steps", "rhs", "full [ms]", "full RTF", "solver[ms]", "solver RTF", "err [rad]",
         "n", "m", "rhs [us]"
     );
     for r in &rows {
         let _ = writeln!(
             s,
-            "{:<34} {:>6} {:>8.0e} {:>8.0e} {:>7} {:>7} {:>10.2} {:>10.1} {:>10.2} {:>10.1} {:>11.2e} {:>4} {:>4} {:>10.2}",
+            "{:<34} {:>8} {:>6} {:>8.0e} {:>8.0e} {:>7} {:>7} {:>10.2} {:>10.1} {:>10.2} {:>10.1} {:>11.2e} {:>4} {:>4} {:>10.2}",
             r.scenario,
             r.method,
+            if r.jacobian == "model" { "model" } else { "fd" },
             r.rtol,
             r.atol,
             r.steps,

@@ -78,6 +78,12 @@ enum Command {
         /// Also time this many rhs evaluations at the initial state (per batch, best of 7); 0: off.
         #[arg(long, default_value_t = 0)]
         rhs_cost: usize,
+        /// Override the scenarios' method: bdf, esdirk34, trbdf2 or tsit45.
+        #[arg(long)]
+        method: Option<String>,
+        /// Override the scenarios' Newton Jacobian: model or finite_difference.
+        #[arg(long)]
+        jacobian: Option<String>,
     },
     /// Natural frequencies, damping ratios and mode shapes of the linearized system (docs/modes.md).
     Modes {
@@ -133,10 +139,14 @@ fn main() -> ExitCode {
                 sinew::live::run_scenario_published(&scenario, &options, live).map(|(report, _)| say(&report.describe()))
             }
         }
-        Command::Bench { scenarios, rtol, atol_ratio, repeats, json, ref_rtol, rhs_cost } => {
+        Command::Bench { scenarios, rtol, atol_ratio, repeats, json, ref_rtol, rhs_cost, method, jacobian } => {
             let paths: Vec<&std::path::Path> = scenarios.iter().map(|p| p.as_path()).collect();
-            let options = sinew::bench::BenchOptions { ref_rtol: (ref_rtol > 0.0).then_some(ref_rtol), rhs_cost };
-            sinew::bench::bench(&paths, &rtol, atol_ratio, repeats, options).and_then(|(table, rows)| {
+            let overrides = || -> anyhow::Result<sinew::bench::BenchOptions> {
+                let method = method.map(|m| m.parse().map_err(|e| anyhow::anyhow!("--method: {e}"))).transpose()?;
+                let jacobian = jacobian.map(|j| j.parse().map_err(|e| anyhow::anyhow!("--jacobian: {e}"))).transpose()?;
+                Ok(sinew::bench::BenchOptions { ref_rtol: (ref_rtol > 0.0).then_some(ref_rtol), rhs_cost, method, jacobian })
+            };
+            overrides().and_then(|options| sinew::bench::bench(&paths, &rtol, atol_ratio, repeats, options)).and_then(|(table, rows)| {
                 say(&table);
                 if let Some(j) = json {
                     std::fs::write(&j, serde_json::to_string_pretty(&rows)? + "\n")?;

@@ -83,6 +83,8 @@ pub struct IntegratorReport {
     pub atol: f64,
     /// Maximum step [s], if any.
     pub max_step: Option<f64>,
+    /// Newton Jacobian: `model` or `finite_difference` (scenario `integrator.jacobian`).
+    pub jacobian: String,
     /// Number of restarts at excitation discontinuities (segments − 1).
     pub restarts: usize,
     /// Work counters summed over segments.
@@ -220,6 +222,14 @@ impl OdeSystem for System<'_> {
         self.drive.prescribed_at(t, &mut self.prescribed);
         let inputs = Inputs { excitations: &self.exc, joint_torques: &self.drive.joint_torques, prescribed: &self.prescribed };
         self.dynamics.derivatives(y, inputs, dydt).map_err(|e| RhsError::new(rhs_failure(&e)))
+    }
+    /// [`Dynamics::stiff_jacobian`]; where it fails (a state outside a muscle's domain) the
+    /// integrator's finite differences take over and report the failure through `rhs`.
+    fn jacobian(&mut self, t: f64, y: &[f64], jac: &mut [f64]) -> Result<bool, RhsError> {
+        self.drive.excitations_at(t, &mut self.exc);
+        self.drive.prescribed_at(t, &mut self.prescribed);
+        let inputs = Inputs { excitations: &self.exc, joint_torques: &self.drive.joint_torques, prescribed: &self.prescribed };
+        Ok(self.dynamics.stiff_jacobian(y, inputs, jac).unwrap_or(false))
     }
 }
 
@@ -461,6 +471,10 @@ pub fn run_with_sink(
     // BDF's step controller tuned for the lightly damped beam and muscle modes.
     let mut solver = if method == Method::Bdf { SolverOptions::tuned() } else { SolverOptions::default() };
     solver.atol = Some(sinew_dynamics::characteristic_scales(model).iter().map(|s| settings.atol * s).collect());
+    solver.jacobian = match settings.jacobian {
+        sinew_scenario::JacobianName::Model => sinew_integrate::JacobianSource::System,
+        sinew_scenario::JacobianName::FiniteDifference => sinew_integrate::JacobianSource::FiniteDifference,
+    };
 
     // Sample times: the rows of timeseries.csv and the strain-profile times
     // (grids k·Δt from the scenario, exact multiples, reproducible). A profile
@@ -601,6 +615,7 @@ pub fn run_with_sink(
         peak_tendon_strain: data.tendon_peaks.clone(),
         contacts: contact_events.clone(),
         integrator: IntegratorReport {
+            jacobian: settings.jacobian.as_str().to_string(),
             method: method.name().to_string(),
             rtol: tol.rtol,
             atol: tol.atol,
@@ -639,6 +654,7 @@ fn add_stats(total: &mut Stats, s: &Stats) {
     total.jacobian_rhs_evaluations += s.jacobian_rhs_evaluations;
     total.jacobian_evaluations += s.jacobian_evaluations;
     total.jacobian_vector_products += s.jacobian_vector_products;
+    total.system_jacobians += s.system_jacobians;
     total.linear_solver_setups += s.linear_solver_setups;
     total.nonlinear_solver_iterations += s.nonlinear_solver_iterations;
     total.nonlinear_solver_failures += s.nonlinear_solver_failures;
