@@ -30,6 +30,7 @@
 pub mod contact;
 pub mod kinematics;
 pub mod linearize;
+mod shape_integrals;
 
 use nalgebra::{Cholesky, DMatrix, DVector, DVectorView, Dyn, Matrix3xX, Vector3};
 use sinew_model::Model;
@@ -204,6 +205,9 @@ struct BeamConsts {
     /// Per Gauss point: `(√m_p, √i_p)`, the square roots of its mass
     /// `ρ w_p` and of its section's inertia `i_p w_p` about the axis.
     sqrt_mass: Vec<(f64, f64)>,
+    /// The inertia shape integrals, if the link's kinematics are linear in `q`
+    /// (no shortening): stage 4 sums its particles in closed form.
+    shape: Option<shape_integrals::ShapeIntegrals>,
 }
 
 impl BeamConsts {
@@ -231,7 +235,8 @@ impl BeamConsts {
         }
         let points: Vec<(StationConsts, f64)> = l.beam.quadrature().into_iter().map(|(x, w)| (StationConsts::new(model, f, x), w)).collect();
         let sqrt_mass = points.iter().map(|(_, w)| ((l.mass_per_length * w).sqrt(), (l.rotary_inertia_per_length * w).sqrt())).collect();
-        BeamConsts { stiffness, damping, points, sqrt_mass }
+        let shape = shape_integrals::ShapeIntegrals::new(model, f, &points);
+        BeamConsts { stiffness, damping, points, sqrt_mass, shape }
     }
 }
 
@@ -265,6 +270,9 @@ pub struct Dynamics<'m> {
     muscle_anchors: Vec<Vec<usize>>,
     /// Contact shapes and environment, if any.
     contact: Option<contact::ContactSet>,
+    /// Stage 4 sums every beam particle by particle, also on links with
+    /// shape integrals ([`Dynamics::set_point_assembly`]).
+    point_assembly: bool,
     /// Scratch and last results.
     pub ws: Workspace,
 }
@@ -358,7 +366,17 @@ impl<'m> Dynamics<'m> {
             point_w: Vec::with_capacity(n),
             point_idx: Vec::with_capacity(n),
         };
-        Dynamics { model, kc: KinConsts::new(model), beams, deps, anchors, anchor_deps, muscle_anchors, contact: None, ws }
+        Dynamics { model, kc: KinConsts::new(model), beams, deps, anchors, anchor_deps, muscle_anchors, contact: None, point_assembly: false, ws }
+    }
+
+    /// Stage 4 by Gauss points on every flexible link (`true`), or, the
+    /// default (`false`), by inertia shape integrals on the links whose
+    /// kinematics are linear in `q` (no geometric stiffening). Both give the
+    /// same `(M, f)` up to round-off; for tests and measurements.
+    #[doc(hidden)]
+    pub fn set_point_assembly(&mut self, on: bool) {
+        self.point_assembly = on;
+        self.ws.cache.invalidate();
     }
 
     /// [`Dynamics::new`] with a static environment the links' collision shapes
@@ -637,7 +655,9 @@ impl<'m> Dynamics<'m> {
     /// generalized speed, summed over the rigid bodies (mass, inertia) and over
     /// the Gauss points of each beam (exact for the Hermite mass terms; each
     /// point a particle on the deformed axis, plus its section's inertia
-    /// `i_p w` about the axis when given), plus the beam's elastic and damping
+    /// `i_p w` about the axis when given; on a link without geometric
+    /// stiffening the particles' sums in closed form by the inertia shape
+    /// integrals of the same quadrature, `shape_integrals`), plus the beam's elastic and damping
     /// generalized forces `−K q_f − C u_f` (weak form of eqs. 2.6–2.9), the
     /// joint torques of stage 2 and the path and contact forces.
     ///
@@ -702,7 +722,10 @@ impl<'m> Dynamics<'m> {
                 // cloud: Σ m = m, Σ m r = S, Σ m (|r|²1 − r rᵀ) = J, Σ F, Σ r × F
                 // (+ the sections' inertia). The link's own speeds are summed point
                 // by point over the partials each point has (body frame: the
-                // products are rotation invariant).
+                // products are rotation invariant), or, with kinematics linear in
+                // q, all particles at once by the shape integrals (the sections'
+                // inertia still point by point: their rotation is not linear).
+                let shape = if self.point_assembly { None } else { bc.shape.as_ref() };
                 let mut mtot = 0.0;
                 let mut s1 = Vector3::zeros();
                 let mut jm = Matrix3::zeros();
@@ -711,38 +734,54 @@ impl<'m> Dynamics<'m> {
                 let mut isum = Matrix3::zeros();
                 ws.agg.clear();
                 ws.agg.resize(nf, [0.0; 6]);
-                for ((sc, wq), &(sm, si)) in bc.points.iter().zip(&bc.sqrt_mass) {
-                    let sp = kinematics::section_point(m, sc, q, u, &ws.shortening, &mut ws.parts);
-                    let pm = link.mass_per_length * wq;
-                    // Beam particle: r = R p, V_i = V + Ω × r + R ∂ṗ/∂u_i.
-                    let r = fr.rot * sp.pos;
-                    let acc = fr.point_remainder(&r, &(fr.rot * sp.vel)) + fr.rot * sp.acc;
-                    let force: Vector3<f64> = pm * (g - acc);
-                    ftot += force;
-                    mom += r.cross(&force);
-                    // Own forcing: f_g += R v_g·F = v_g·Rᵀ F.
-                    let fb = rt * force;
-                    for (gi, v) in &ws.parts {
-                        ws.forcing[*gi] += v.dot(&fb);
-                    }
+                if let Some(sh) = shape {
+                    // Body frame: ω_b = Rᵀ ω, α_b = Rᵀ α̃, a_b = Rᵀ (g − ã).
+                    let (omega, alpha, a) = (rt * fr.omega, rt * fr.alpha_rem, rt * (g - fr.acc_rem));
+                    let cloud = sh.evaluate(q, u, &omega, &alpha, &a, ws.forcing.as_mut_slice(), mass.then_some(&mut ws.agg[..]));
+                    ftot = fr.rot * cloud.force;
+                    mom = fr.rot * cloud.moment;
                     if mass {
-                        mtot += pm;
-                        s1 += pm * r;
-                        jm += pm * (Matrix3::identity() * r.norm_squared() - r * r.transpose());
-                        // Own × own: m v_g·v_h; carrier coupling Σ m v_g, Σ m p × v_g.
-                        ws.point_v.clear();
-                        ws.point_idx.clear();
+                        mtot = sh.mass();
+                        s1 = fr.rot * cloud.s;
+                        jm = fr.rot * cloud.j * rt;
+                        sh.add_own_mass(&mut ws.mass);
+                    }
+                }
+                let points = if shape.is_none() || link.rotary_inertia_per_length > 0.0 { &bc.points[..] } else { &[] };
+                for ((sc, wq), &(sm, si)) in points.iter().zip(&bc.sqrt_mass) {
+                    if shape.is_none() {
+                        let sp = kinematics::section_point(m, sc, q, u, &ws.shortening, &mut ws.parts);
+                        let pm = link.mass_per_length * wq;
+                        // Beam particle: r = R p, V_i = V + Ω × r + R ∂ṗ/∂u_i.
+                        let r = fr.rot * sp.pos;
+                        let acc = fr.point_remainder(&r, &(fr.rot * sp.vel)) + fr.rot * sp.acc;
+                        let force: Vector3<f64> = pm * (g - acc);
+                        ftot += force;
+                        mom += r.cross(&force);
+                        // Own forcing: f_g += R v_g·F = v_g·Rᵀ F.
+                        let fb = rt * force;
                         for (gi, v) in &ws.parts {
-                            ws.point_v.push((sm * v).into());
-                            ws.point_idx.push(*gi);
-                            let a = &mut ws.agg[gi - o];
-                            let (mv, pv) = (pm * v, pm * sp.pos.cross(v));
-                            for k in 0..3 {
-                                a[k] += mv[k];
-                                a[3 + k] += pv[k];
-                            }
+                            ws.forcing[*gi] += v.dot(&fb);
                         }
-                        add_sym_pairs(&mut ws.mass, &ws.point_idx, &ws.point_v, &ws.point_v);
+                        if mass {
+                            mtot += pm;
+                            s1 += pm * r;
+                            jm += pm * (Matrix3::identity() * r.norm_squared() - r * r.transpose());
+                            // Own × own: m v_g·v_h; carrier coupling Σ m v_g, Σ m p × v_g.
+                            ws.point_v.clear();
+                            ws.point_idx.clear();
+                            for (gi, v) in &ws.parts {
+                                ws.point_v.push((sm * v).into());
+                                ws.point_idx.push(*gi);
+                                let a = &mut ws.agg[gi - o];
+                                let (mv, pv) = (pm * v, pm * sp.pos.cross(v));
+                                for k in 0..3 {
+                                    a[k] += mv[k];
+                                    a[3 + k] += pv[k];
+                                }
+                            }
+                            add_sym_pairs(&mut ws.mass, &ws.point_idx, &ws.point_v, &ws.point_v);
+                        }
                     }
                     if link.rotary_inertia_per_length > 0.0 {
                         // The section as a thin rigid slice with inertia i_p w about its

@@ -1,0 +1,273 @@
+//! Stage 4 of a flexible link whose kinematics are linear in its coordinates,
+//! by inertia shape integrals (Shabana, *Dynamics of Multibody Systems*, ch. 5,
+//! floating frame of reference: the mass-matrix and quadratic-velocity
+//! invariants).
+//!
+//! Without the shortening (`geometric_stiffening` off) the axis point at
+//! material coordinate `x` is, in the carrier's body frame,
+//!
+//! ```text
+//! p(x) = Σ_k c_k(x) D_k,   c_a = x + Σ L_j q_j,   c_b = Σ N_i q_i,   c_n = Σ N_i q_{n,i}
+//! ```
+//!
+//! with the constant directions `D = (e_a, e_b, e_n)` (`e_n = e_a × e_b`),
+//! the Hermite rows `N_i` of the bending planes and the hat rows `L_j` of the
+//! stretch ([`crate::kinematics::section_point`]; the twist does not move the
+//! axis). So `p = p0 + Φ q`, `ṗ = Φ u`, `p̈|_{u̇=0} = 0`, each column
+//! `Φ_g = N_g(x) D_{k(g)}`, and every sum of stage 4 over the beam's particles
+//! is a polynomial in `q` and `u` whose coefficients are the integrals
+//!
+//! ```text
+//! m = ∫ρ,  ∫ρ x,  ∫ρ x²,  n1_g = ∫ρ N_g,  nx_g = ∫ρ x N_g,  M_gh = ∫ρ N_g N_h
+//! ```
+//!
+//! (`M_gh` is the links' consistent mass, with the bending–stretch cross terms).
+//! They are taken here with the Gauss rule the point-by-point assembly uses
+//! ([`sinew_beam::HermiteBeam::quadrature`], 4 points per element: exact for
+//! degree ≤ 7, the integrands are of degree ≤ 6), so both assemblies sum the
+//! same polynomials in another order and agree to round-off. Each `N_g`
+//! vanishes outside the elements at its node: `M` is banded and one
+//! evaluation costs `O(n_f)`.
+
+use nalgebra::{Matrix3, Vector3};
+use sinew_model::Model;
+
+use crate::kinematics::StationConsts;
+use crate::{Six, six};
+
+/// One flex coordinate that moves the axis (bending or stretch; the twist does not).
+#[derive(Debug, Clone)]
+struct Coord {
+    /// Index in `q`.
+    g: usize,
+    /// Index in the link's block.
+    local: usize,
+    /// Field `k(g)`: 0 stretch (along `e_a`), 1 bending plane 0 (`e_b`), 2 bending plane 1 (`e_n`).
+    field: usize,
+    /// `∫ρ N_g` [kg or kg m].
+    n1: f64,
+    /// `∫ρ x N_g` [kg m or kg m²].
+    nx: f64,
+    /// Its row of `M` in [`ShapeIntegrals::pairs`].
+    row: std::ops::Range<usize>,
+}
+
+/// A nonzero `M_gh = ∫ρ N_g N_h` of a row `g`.
+#[derive(Debug, Clone, Copy)]
+struct Pair {
+    /// Index of `h` in `q`.
+    h: usize,
+    /// Field `k(h)`.
+    field: usize,
+    /// `M_gh`.
+    m: f64,
+}
+
+/// The inertia shape integrals of one flexible link (body frame).
+#[derive(Debug, Clone)]
+pub(crate) struct ShapeIntegrals {
+    /// `D_k`: `e_a`, `e_b`, `e_n`.
+    dirs: [Vector3<f64>; 3],
+    /// `D_k · D_l` (the identity up to the loader's 1e-6 orthogonality tolerance).
+    gram: [[f64; 3]; 3],
+    /// `D_l × D_k`, indexed `[l][k]`.
+    cross: [[Vector3<f64>; 3]; 3],
+    /// `m = ∫ρ` [kg].
+    mass: f64,
+    /// `∫ρ x` [kg m].
+    mx: f64,
+    /// `∫ρ x²` [kg m²].
+    mxx: f64,
+    coords: Vec<Coord>,
+    pairs: Vec<Pair>,
+    /// Own × own mass `∫ρ Φ_g·Φ_h = M_gh (D_k(g)·D_k(h))`, the nonzero entries
+    /// with `g ≤ h` as `(g, h, value)` (indices in `q`).
+    own_mass: Vec<(usize, usize, f64)>,
+}
+
+/// The beam's particles as one deformed cloud, body frame: what its carrier's
+/// speeds see.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Cloud {
+    /// `S = ∫ρ p` [kg m].
+    pub s: Vector3<f64>,
+    /// `J = ∫ρ (|p|² 1 − p pᵀ)` [kg m²].
+    pub j: Matrix3<f64>,
+    /// `∫ρ F` [N].
+    pub force: Vector3<f64>,
+    /// `∫ρ p × F` [N m].
+    pub moment: Vector3<f64>,
+}
+
+impl ShapeIntegrals {
+    /// The integrals of flexible link `f` by the Gauss rule `points` (station,
+    /// weight [m]); `None` if its kinematics are not linear in `q` (a station
+    /// keeps the shortening).
+    pub(crate) fn new(model: &Model, f: usize, points: &[(StationConsts, f64)]) -> Option<Self> {
+        let link = &model.flexible[f];
+        if link.geometric_stiffening || points.iter().any(|(sc, _)| sc.gram_local.is_some()) {
+            return None;
+        }
+        let (nf, o, rho) = (link.n_dof(), link.coord_offset, link.mass_per_length);
+        let dirs = [link.axis.into_inner(), link.bending.into_inner(), link.normal()];
+        let gram = dirs.map(|a| dirs.map(|b| a.dot(&b)));
+        let cross = dirs.map(|l| dirs.map(|k| l.cross(&k)));
+        // Field of every local coordinate that moves the axis.
+        let mut field = vec![None; nf];
+        let (mut mass, mut mx, mut mxx) = (0.0, 0.0, 0.0);
+        let (mut n1, mut nx) = (vec![0.0; nf], vec![0.0; nf]);
+        let mut mm = vec![0.0; nf * nf];
+        let mut entries: Vec<(usize, f64)> = Vec::with_capacity(10);
+        for (sc, w) in points {
+            let pm = rho * w;
+            entries.clear();
+            for p in 0..link.bending_planes {
+                for e in sc.bend.entries() {
+                    let i = link.bending_offset(p) + e.dof;
+                    field[i] = Some(1 + p);
+                    entries.push((i, e.n));
+                }
+            }
+            if let Some(a) = link.axial_offset() {
+                for e in sc.lin.entries() {
+                    field[a + e.dof] = Some(0);
+                    entries.push((a + e.dof, e.n));
+                }
+            }
+            mass += pm;
+            mx += pm * sc.x;
+            mxx += pm * sc.x * sc.x;
+            for &(i, ni) in &entries {
+                n1[i] += pm * ni;
+                nx[i] += pm * sc.x * ni;
+                for &(j, nj) in &entries {
+                    mm[i * nf + j] += pm * ni * nj;
+                }
+            }
+        }
+        let mut coords = Vec::new();
+        let mut pairs = Vec::new();
+        let mut own_mass = Vec::new();
+        for i in 0..nf {
+            let Some(k) = field[i] else { continue };
+            let start = pairs.len();
+            for j in 0..nf {
+                let (Some(l), v) = (field[j], mm[i * nf + j]) else { continue };
+                if v == 0.0 {
+                    continue;
+                }
+                pairs.push(Pair { h: o + j, field: l, m: v });
+                let vm = v * gram[k][l];
+                if j >= i && vm != 0.0 {
+                    own_mass.push((o + i, o + j, vm));
+                }
+            }
+            coords.push(Coord { g: o + i, local: i, field: k, n1: n1[i], nx: nx[i], row: start..pairs.len() });
+        }
+        Some(ShapeIntegrals { dirs, gram, cross, mass, mx, mxx, coords, pairs, own_mass })
+    }
+
+    /// `m = ∫ρ` [kg].
+    pub(crate) fn mass(&self) -> f64 {
+        self.mass
+    }
+
+    /// `M[g][h] += ∫ρ Φ_g·Φ_h` (upper triangle), constant.
+    pub(crate) fn add_own_mass(&self, mass: &mut nalgebra::DMatrix<f64>) {
+        let n = mass.nrows();
+        let ms = mass.as_mut_slice();
+        for &(g, h, v) in &self.own_mass {
+            ms[g + h * n] += v;
+        }
+    }
+
+    /// The beam's inertia and gravity loads at `(q, u)`, in its carrier's
+    /// frame moving with angular velocity `ω` and remainder angular
+    /// acceleration `α` and whose origin's remainder acceleration is `ã`
+    /// (body-frame components; `a = Rᵀ(g − ã)`). Per unit mass a particle at
+    /// `p` moving with `w = Φ u` relative to the frame feels
+    ///
+    /// ```text
+    /// F(p) = a − α × p − ω × (ω × p) − 2 ω × w
+    /// ```
+    ///
+    /// (gravity less the remainder acceleration in Kane's `F_r + F_r*`, paper
+    /// eq. 2.4, Coriolis included). Adds the generalized forces `f_g += ∫ρ Φ_g·F` to
+    /// `forcing` (indices in `q`):
+    ///
+    /// ```text
+    /// f_g = n1_g D_k·a − D_k·(α × P_g) − (D_k·ω)(ω·P_g) + |ω|² D_k·P_g − 2 D_k·(ω × V_g),
+    /// P_g = ∫ρ N_g p = nx_g e_a + Σ_h M_gh q_h D_k(h),   V_g = ∫ρ N_g w = Σ_h M_gh u_h D_k(h),
+    /// ```
+    ///
+    /// and, with `agg`, writes the carrier × own couplings of every moving
+    /// coordinate's local index, `[∫ρ Φ_g; ∫ρ p × Φ_g] = [n1_g D_k; P_g × D_k]`
+    /// (the twist's stay untouched). Returns the cloud sums, with `E = ∫ρ p pᵀ`,
+    /// `N = ∫ρ w pᵀ`, `J = tr(E) 1 − E`:
+    ///
+    /// ```text
+    /// ∫ρ F     = m a − α × S − ω × (ω × S) − 2 ω × ∫ρ w,
+    /// ∫ρ p × F = S × a − J α − ω × (J ω) − 2 (tr(N) ω − N ω).
+    /// ```
+    ///
+    /// `f` does not depend on `agg` (bitwise the same operations).
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn evaluate(&self, q: &[f64], u: &[f64], omega: &Vector3<f64>, alpha: &Vector3<f64>, a: &Vector3<f64>, forcing: &mut [f64], mut agg: Option<&mut [Six]>) -> Cloud {
+        let d = &self.dirs;
+        let w2 = omega.norm_squared();
+        let dw = d.map(|x| x.dot(omega));
+        let da = d.map(|x| x.dot(a));
+        let (kal, kw) = (d.map(|x| x.cross(alpha)), d.map(|x| x.cross(omega)));
+        // f_g = n1_g da_k + Σ_l (P_g)_l β_kl + (V_g)_l γ_kl, with (·)_l the components on D_l.
+        let mut beta = [[0.0; 3]; 3];
+        let mut gamma = [[0.0; 3]; 3];
+        for k in 0..3 {
+            for l in 0..3 {
+                beta[k][l] = -d[l].dot(&kal[k]) - dw[k] * dw[l] + w2 * self.gram[k][l];
+                gamma[k][l] = -2.0 * d[l].dot(&kw[k]);
+            }
+        }
+        // Components on D: S, ∫ρ w, ∫ρ x c_l, E, N.
+        let (mut s, mut w1, mut xc) = ([self.mx, 0.0, 0.0], [0.0; 3], [self.mxx, 0.0, 0.0]);
+        let (mut e, mut nm) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);
+        for c in &self.coords {
+            let (qg, ug, k) = (q[c.g], u[c.g], c.field);
+            let (mut y, mut v) = ([c.nx, 0.0, 0.0], [0.0; 3]);
+            for p in &self.pairs[c.row.clone()] {
+                y[p.field] += p.m * q[p.h];
+                v[p.field] += p.m * u[p.h];
+            }
+            forcing[c.g] += c.n1 * da[k] + dot3(&y, &beta[k]) + dot3(&v, &gamma[k]);
+            s[k] += c.n1 * qg;
+            w1[k] += c.n1 * ug;
+            xc[k] += c.nx * qg;
+            for l in 0..3 {
+                e[k][l] += qg * y[l];
+                nm[k][l] += ug * y[l];
+            }
+            if let Some(agg) = agg.as_deref_mut() {
+                let t = self.cross[0][k] * y[0] + self.cross[1][k] * y[1] + self.cross[2][k] * y[2];
+                agg[c.local] = six(&(c.n1 * d[k]), &t);
+            }
+        }
+        for l in 0..3 {
+            e[0][l] += xc[l];
+        }
+        let dm = Matrix3::from_columns(d);
+        let on_d = |v: &[f64; 3]| d[0] * v[0] + d[1] * v[1] + d[2] * v[2];
+        let ec = Matrix3::from_fn(|k, l| 0.5 * (e[k][l] + e[l][k]));
+        let eb = dm * ec * dm.transpose();
+        let nb = dm * Matrix3::from_fn(|k, l| nm[k][l]) * dm.transpose();
+        let j = Matrix3::identity() * eb.trace() - eb;
+        let sb = on_d(&s);
+        let force = self.mass * a - alpha.cross(&sb) - omega.cross(&omega.cross(&sb)) - 2.0 * omega.cross(&on_d(&w1));
+        let moment = sb.cross(a) - j * alpha - omega.cross(&(j * omega)) - 2.0 * (omega * nb.trace() - nb * omega);
+        Cloud { s: sb, j, force, moment }
+    }
+}
+
+/// `a · b` of two 3-vectors.
+#[inline]
+fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
