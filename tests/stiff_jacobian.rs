@@ -91,10 +91,14 @@ fn fd_jacobian(model: &Model, y: &[f64], inputs: Inputs<'_>) -> DMatrix<f64> {
     j
 }
 
-/// Largest admissible contraction factor: diffsol's Newton iteration gives up when its rate
-/// estimate reaches 0.9 (and BDF's error estimate assumes the iteration has converged to well
-/// below the local error); 0.3 keeps three iterations within 3 % of the converged value.
-const CONTRACTION: f64 = 0.3;
+/// Largest admissible asymptotic contraction factor. diffsol's BDF is sensitive to it: on a
+/// stiff oscillator at rtol 1e-8 a Jacobian whose stiffness is 10 % off (contraction ≈ 0.1)
+/// took 2.5× the steps (`crates/sinew-integrate/tests/system_jacobian.rs`). The scenarios run at
+/// rtol ≥ 1e-6, where at the contraction these models show (≤ 0.04 forearm, ≤ 0.11 arm) the
+/// measured runs (BENCHMARKS.md) take as many steps as with finite differences, within the
+/// ±30 % round-off alone moves them (the arm's 1e-10 reference: 35,328 against 35,736); 0.15
+/// fails a Jacobian that has lost a stiff term (J = 0 gives > 10).
+const CONTRACTION: f64 = 0.15;
 
 fn stiff(model: &Model, y: &[f64], inputs: Inputs<'_>) -> DMatrix<f64> {
     let ns = model.n_states();
@@ -192,6 +196,20 @@ fn spectral_radius(c: &DMatrix<f64>) -> f64 {
     (log_growth / 60.0).exp()
 }
 
+/// At hγ of 1–20 ms (BDF's steps on these models) the dropped terms cost little contraction,
+/// while without the stiff terms (J = 0: functional iteration) the iteration diverges.
+fn check_contraction(label: &str, model: &Model, js: &DMatrix<f64>, jf: &DMatrix<f64>) {
+    for h in [1e-3, 5e-3, 2e-2] {
+        let rho = contraction(model, js, jf, h);
+        eprintln!("{label}: hγ = {h}: contraction {rho:.4}");
+        assert!(rho < CONTRACTION, "{label}, hγ = {h}: contraction {rho:.3}");
+    }
+    let zero = DMatrix::zeros(model.n_states(), model.n_states());
+    let rho0 = contraction(model, &zero, jf, 5e-3);
+    eprintln!("{label}: J = 0: {rho0:.4}");
+    assert!(rho0 > 10.0, "{label}: J = 0 should not contract, {rho0:.3}");
+}
+
 #[test]
 fn forearm_exact_blocks_and_newton_contraction() {
     let model = load("models/forearm/forearm.yaml");
@@ -201,17 +219,7 @@ fn forearm_exact_blocks_and_newton_contraction() {
     for (k, y) in trajectory(&model, &[("elbow", 0.2)], &exc, &[0.02, 0.1, 0.3]).iter().enumerate() {
         let label = format!("forearm state {k}");
         let (js, jf) = check_exact_blocks(&label, &model, y, inputs);
-        // hγ of 1–20 ms (BDF's steps here): the dropped terms cost little contraction…
-        for h in [1e-3, 5e-3, 2e-2] {
-            let rho = contraction(&model, &js, &jf, h);
-            eprintln!("{label}: hγ = {h}: contraction {rho:.4}");
-            assert!(rho < CONTRACTION, "{label}, hγ = {h}: contraction {rho:.3}");
-        }
-        // …while without the stiff terms (J = 0: functional iteration) it diverges.
-        let zero = DMatrix::zeros(model.n_states(), model.n_states());
-        let rho0 = contraction(&model, &zero, &jf, 5e-3);
-        eprintln!("{label}: J = 0: {rho0:.4}");
-        assert!(rho0 > 10.0, "{label}: J = 0 should not contract, {rho0:.3}");
+        check_contraction(&label, &model, &js, &jf);
     }
 }
 
@@ -228,15 +236,7 @@ fn arm_exact_blocks_and_newton_contraction() {
     let driven = Inputs { prescribed: &prescribed, ..free };
     for (label, inputs, y) in [("arm state 0", free, &states[0]), ("arm state 1", free, &states[1]), ("arm, trunk driven", driven, &yd)] {
         let (js, jf) = check_exact_blocks(label, &model, y, inputs);
-        for h in [1e-3, 5e-3, 2e-2] {
-            let rho = contraction(&model, &js, &jf, h);
-            eprintln!("{label}: hγ = {h}: contraction {rho:.4}");
-            assert!(rho < CONTRACTION, "{label}, hγ = {h}: contraction {rho:.3}");
-        }
-        let zero = DMatrix::zeros(model.n_states(), model.n_states());
-        let rho0 = contraction(&model, &zero, &jf, 5e-3);
-        eprintln!("{label}: J = 0: {rho0:.4}");
-        assert!(rho0 > 10.0, "{label}: J = 0 should not contract, {rho0:.3}");
+        check_contraction(label, &model, &js, &jf);
     }
 }
 
