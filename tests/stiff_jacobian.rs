@@ -13,6 +13,7 @@ use std::path::Path;
 
 use nalgebra::DMatrix;
 use sinew::run::{RunOptions, run_scenario};
+use sinew_contact::{ContactParams, EnvObject, Shape, pose_from_xyz_rpy};
 use sinew_dynamics::{Dynamics, Inputs, Prescribed};
 use sinew_model::Model;
 
@@ -63,10 +64,10 @@ fn trajectory(model: &Model, q0: &[(&str, f64)], exc: &[f64], times: &[f64]) -> 
 }
 
 /// Central differences of `derivatives` with step `1e-6` of each component's scale.
-fn fd_jacobian(model: &Model, y: &[f64], inputs: Inputs<'_>) -> DMatrix<f64> {
+fn fd_jacobian(model: &Model, env: &[EnvObject], y: &[f64], inputs: Inputs<'_>) -> DMatrix<f64> {
     let ns = model.n_states();
     let scales = sinew_dynamics::characteristic_scales(model);
-    let mut d = Dynamics::new(model);
+    let mut d = Dynamics::with_environment(model, env.to_vec()).expect("contact world");
     let mut j = DMatrix::zeros(ns, ns);
     let (mut fp, mut fm) = (vec![0.0; ns], vec![0.0; ns]);
     for c in 0..ns {
@@ -100,9 +101,9 @@ fn fd_jacobian(model: &Model, y: &[f64], inputs: Inputs<'_>) -> DMatrix<f64> {
 /// fails a Jacobian that has lost a stiff term (J = 0 gives > 10).
 const CONTRACTION: f64 = 0.15;
 
-fn stiff(model: &Model, y: &[f64], inputs: Inputs<'_>) -> DMatrix<f64> {
+fn stiff(model: &Model, env: &[EnvObject], y: &[f64], inputs: Inputs<'_>) -> DMatrix<f64> {
     let ns = model.n_states();
-    let mut d = Dynamics::new(model);
+    let mut d = Dynamics::with_environment(model, env.to_vec()).expect("contact world");
     let mut jac = vec![f64::NAN; ns * ns];
     assert!(d.stiff_jacobian(y, inputs, &mut jac).expect("stiff_jacobian"), "declined without contacts");
     DMatrix::from_column_slice(ns, ns, &jac)
@@ -115,11 +116,11 @@ fn stiff(model: &Model, y: &[f64], inputs: Inputs<'_>) -> DMatrix<f64> {
 /// oracle with 1e-6 of it or 1e-3 of the tendon's curvature length (truncation ~1e-7,
 /// round-off ~1e-10); 1e-5 leaves room for states near the tendon's toe-to-linear transition,
 /// where the curve's second derivative jumps.
-fn check_exact_blocks(label: &str, model: &Model, y: &[f64], inputs: Inputs<'_>) -> (DMatrix<f64>, DMatrix<f64>) {
+fn check_exact_blocks(label: &str, model: &Model, env: &[EnvObject], y: &[f64], inputs: Inputs<'_>) -> (DMatrix<f64>, DMatrix<f64>) {
     let n = model.n_coords;
     let ns = model.n_states();
-    let js = stiff(model, y, inputs);
-    let jf = fd_jacobian(model, y, inputs);
+    let js = stiff(model, env, y, inputs);
+    let jf = fd_jacobian(model, env, y, inputs);
     let driven: Vec<usize> = inputs.prescribed.iter().map(|p| p.coord).collect();
     // q̇ = u: exactly the identity in the speed columns of free coordinates.
     for r in 0..n {
@@ -218,7 +219,7 @@ fn forearm_exact_blocks_and_newton_contraction() {
     let inputs = Inputs { excitations: &exc, joint_torques: &[], prescribed: &[] };
     for (k, y) in trajectory(&model, &[("elbow", 0.2)], &exc, &[0.02, 0.1, 0.3]).iter().enumerate() {
         let label = format!("forearm state {k}");
-        let (js, jf) = check_exact_blocks(&label, &model, y, inputs);
+        let (js, jf) = check_exact_blocks(&label, &model, &[], y, inputs);
         check_contraction(&label, &model, &js, &jf);
     }
 }
@@ -235,9 +236,33 @@ fn arm_exact_blocks_and_newton_contraction() {
     yd[model.n_coords + c] = 0.3;
     let driven = Inputs { prescribed: &prescribed, ..free };
     for (label, inputs, y) in [("arm state 0", free, &states[0]), ("arm state 1", free, &states[1]), ("arm, trunk driven", driven, &yd)] {
-        let (js, jf) = check_exact_blocks(label, &model, y, inputs);
+        let (js, jf) = check_exact_blocks(label, &model, &[], y, inputs);
         check_contraction(label, &model, &js, &jf);
     }
+}
+
+/// With a contact active, `stiff_jacobian` declines (its penalty stiffness is not modelled),
+/// and the integrator forms that Jacobian by finite differences.
+#[test]
+fn arm_in_contact_declines() {
+    let model = load("models/arm_shoulder/arm_shoulder.yaml");
+    let exc: Vec<f64> = (0..model.muscles.len()).map(|i| [0.6, 0.1, 0.3][i % 3]).collect();
+    let inputs = Inputs { excitations: &exc, joint_torques: &[], prescribed: &[] };
+    let y = trajectory(&model, &[("elbow", 1.0), ("shoulder_flexion", 0.4)], &exc, &[0.15])[0].clone();
+    // A floor the arm's lowest collision shape penetrates by 1 mm (found with a floor far above).
+    let params = ContactParams { stiffness: 2e5, exponent: 1.5, dissipation: 0.5, static_friction: 0.8, dynamic_friction: 0.6, transition_velocity: 0.01 };
+    let floor = |z: f64| vec![EnvObject { name: "floor".into(), pose: pose_from_xyz_rpy([0.0, 0.0, z], [0.0; 3]), shape: Shape::Plane, params }];
+    let mut d = Dynamics::with_environment(&model, floor(10.0)).expect("contact world");
+    let mut f = vec![0.0; model.n_states()];
+    d.derivatives(&y, inputs, &mut f).expect("derivatives");
+    let lowest = d.ws.contacts.iter().map(|c| 10.0 - c.depth).fold(f64::INFINITY, f64::min);
+    let mut d = Dynamics::with_environment(&model, floor(lowest + 1e-3)).expect("contact world");
+    let mut jac = vec![0.0; model.n_states().pow(2)];
+    assert!(!d.stiff_jacobian(&y, inputs, &mut jac).expect("stiff_jacobian"), "declines in contact");
+    assert_eq!(d.ws.contacts.len(), 1, "one shape touches the floor");
+    // Lifted clear of the floor, the same state is linearized.
+    let mut d = Dynamics::with_environment(&model, floor(lowest - 1e-3)).expect("contact world");
+    assert!(d.stiff_jacobian(&y, inputs, &mut jac).expect("stiff_jacobian"), "linearizes without contact");
 }
 
 /// The Jacobian steers Newton only: the active forearm run gives the same motion with either.
