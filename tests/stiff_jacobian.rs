@@ -2,12 +2,13 @@
 //!
 //! The oracle is a central finite difference of `Dynamics::derivatives` (the definition of
 //! `∂F/∂y`, independent of the Jacobian code). The stiff Jacobian is exact, up to its own
-//! one-sided differences of the muscle model, in three blocks — `q̇ = u`, the muscle-state
-//! columns and the muscle rows — and is checked there entry by entry. In the speed rows
-//! it deliberately drops the non-stiff terms (gravity, Coriolis, `∂M/∂q`), so there the check
-//! is the property the integrator needs: Newton's iteration with it contracts fast at the
-//! steps BDF takes. Finally, a run with it gives the same motion as a run with the
-//! finite-difference Jacobian, to within the integration tolerance.
+//! central differences of the muscle model, in three blocks — `q̇ = u`, the muscle-state
+//! columns and the muscle rows — and is checked there entry by entry. In the columns of the
+//! bones' flexible coordinates it deliberately drops the non-stiff terms (gravity, Coriolis,
+//! `∂M/∂q`), so there the check is the property the integrator needs: Newton's iteration
+//! with it contracts fast at the steps BDF takes. It declines where a contact is active.
+//! Finally, a run with it gives the same motion as a run with the finite-difference
+//! Jacobian, to within the integration tolerance.
 
 use std::path::Path;
 
