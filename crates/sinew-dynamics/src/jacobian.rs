@@ -137,8 +137,9 @@ impl Dynamics<'_> {
                 });
             }
             // Central differences of the muscle model in l_mt and in each state (one-sided
-            // where a neighbour leaves the model's domain), step ε^(1/3) of the scale.
-            let diff = |which: usize| -> Result<(f64, [f64; 3]), DynamicsError> {
+            // where a neighbour leaves the model's domain, zero where both do), step ε^(1/3)
+            // of the scale.
+            let diff = |which: usize| -> (f64, [f64; 3]) {
                 let x0 = if which == 3 { l_mt } else { state[which] };
                 // Scales: activation 1; fiber and path length the tendon's curvature length
                 // 1/k_te where it is shorter than l_o (a 3 mm tendon bends its curve on ~20 µm).
@@ -166,16 +167,16 @@ impl Dynamics<'_> {
                     (Some(a), Some(b)) => (a, b),
                     (None, Some(b)) => (base, b),
                     (Some(a), None) => (a, base),
-                    (None, None) => return Ok((0.0, [0.0; 3])),
+                    (None, None) => return (0.0, [0.0; 3]),
                 };
                 let dh = hi.0 - lo.0;
-                Ok(((hi.1 - lo.1) / dh, [(hi.2[0] - lo.2[0]) / dh, (hi.2[1] - lo.2[1]) / dh, (hi.2[2] - lo.2[2]) / dh]))
+                ((hi.1 - lo.1) / dh, [(hi.2[0] - lo.2[0]) / dh, (hi.2[1] - lo.2[1]) / dh, (hi.2[2] - lo.2[2]) / dh])
             };
-            let (dft_dl, drate_dl) = diff(3)?;
+            let (dft_dl, drate_dl) = diff(3);
             let mut dft_dx = [0.0; 3];
             let mut drate_dx = [[0.0; 3]; 3];
             for k in 0..3 {
-                let (a, r) = diff(k)?;
+                let (a, r) = diff(k);
                 dft_dx[k] = a;
                 drate_dx[k] = r;
             }

@@ -202,15 +202,6 @@ pub enum JacobianSource {
     System,
 }
 
-impl JacobianSource {
-    /// The name used in scenario files and on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            JacobianSource::FiniteDifference => "finite_difference",
-            JacobianSource::System => "system",
-        }
-    }
-}
 
 /// Failure of [`OdeSystem::rhs`].
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -1163,13 +1154,7 @@ impl<'s, S: OdeSystem> Shared<'s, S> {
             return;
         }
         // Base value f(t, x), from the cache when possible (bitwise match only).
-        let cached = self.base_valid
-            && self.base_t.to_bits() == t.to_bits()
-            && self
-                .base_x
-                .iter()
-                .zip(x)
-                .all(|(a, b)| a.to_bits() == b.to_bits());
+        let cached = self.base_valid && self.base_t.to_bits() == t.to_bits() && same_bits(&self.base_x, x);
         if !cached {
             let ok = Self::eval(
                 self.system,

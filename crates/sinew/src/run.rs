@@ -213,21 +213,27 @@ struct System<'m> {
     prescribed: Vec<Prescribed>,
 }
 
+impl System<'_> {
+    /// The scenario's excitations and prescribed motions at `t`, into the scratch buffers.
+    fn set_inputs(&mut self, t: f64) {
+        self.drive.excitations_at(t, &mut self.exc);
+        self.drive.prescribed_at(t, &mut self.prescribed);
+    }
+}
+
 impl OdeSystem for System<'_> {
     fn dim(&self) -> usize {
         self.dynamics.model().n_states()
     }
     fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), RhsError> {
-        self.drive.excitations_at(t, &mut self.exc);
-        self.drive.prescribed_at(t, &mut self.prescribed);
+        self.set_inputs(t);
         let inputs = Inputs { excitations: &self.exc, joint_torques: &self.drive.joint_torques, prescribed: &self.prescribed };
         self.dynamics.derivatives(y, inputs, dydt).map_err(|e| RhsError::new(rhs_failure(&e)))
     }
     /// [`Dynamics::stiff_jacobian`]; where it fails (a state outside a muscle's domain) the
     /// integrator's finite differences take over and report the failure through `rhs`.
     fn jacobian(&mut self, t: f64, y: &[f64], jac: &mut [f64]) -> Result<bool, RhsError> {
-        self.drive.excitations_at(t, &mut self.exc);
-        self.drive.prescribed_at(t, &mut self.prescribed);
+        self.set_inputs(t);
         let inputs = Inputs { excitations: &self.exc, joint_torques: &self.drive.joint_torques, prescribed: &self.prescribed };
         Ok(self.dynamics.stiff_jacobian(y, inputs, jac).unwrap_or(false))
     }
