@@ -99,6 +99,52 @@ impl FrameKin {
     }
 }
 
+/// A unit rotation axis fixed in a frame, classified once: a coordinate
+/// axis `±e_i` (then `R Rot(a, θ)` only mixes two columns of `R` and `R a`
+/// is a column) or a general direction.
+#[derive(Debug, Clone, Copy)]
+pub struct Axis {
+    /// The axis (unit).
+    pub dir: Vector3<f64>,
+    /// `Some((i, ±1))` if `dir = ±e_i` exactly.
+    coord: Option<(usize, f64)>,
+}
+
+impl Axis {
+    /// Classify the unit vector `dir`.
+    pub fn new(dir: Vector3<f64>) -> Self {
+        let coord = (0..3).find(|&i| dir[i].abs() == 1.0 && dir[(i + 1) % 3] == 0.0 && dir[(i + 2) % 3] == 0.0).map(|i| (i, dir[i]));
+        Axis { dir, coord }
+    }
+
+    /// `R a` (world components of the axis fixed in the frame `R`).
+    #[inline]
+    fn in_frame(&self, r: &Matrix3<f64>) -> Vector3<f64> {
+        match self.coord {
+            Some((i, sign)) => r.column(i) * sign,
+            None => r * self.dir,
+        }
+    }
+
+    /// `R ← R Rot(a, θ)`. About `±e_i`, with `(j, k)` the next two axes in
+    /// cyclic order and `s = ±sin θ`: `R_j ← c R_j + s R_k`, `R_k ← c R_k − s R_j`
+    /// (columns); otherwise Rodrigues' matrix.
+    #[inline]
+    fn post_rotate(&self, r: &mut Matrix3<f64>, theta: f64) {
+        match self.coord {
+            Some((i, sign)) => {
+                let (s, c) = theta.sin_cos();
+                let s = sign * s;
+                let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+                let (rj, rk) = (r.column(j).into_owned(), r.column(k).into_owned());
+                r.set_column(j, &(rj * c + rk * s));
+                r.set_column(k, &(rk * c - rj * s));
+            }
+            None => *r *= Rotation3::from_axis_angle(&Unit::new_unchecked(self.dir), theta).into_inner(),
+        }
+    }
+}
+
 /// A block of a slope Gram matrix on the bending dofs of one element,
 /// `first..first + len` (the entries of the element's shape row: 2 in
 /// element 0, whose left node is clamped, else 4), symmetric.
@@ -167,6 +213,10 @@ pub struct StationConsts {
     /// of `G(x) = G(x_e) + L(x)`, `x_e` the start of the element of `x`
     /// (the node sums `G(x_e) q` etc. are per evaluation, [`Shortening`]).
     pub gram_local: Option<GramBlock>,
+    /// The link's second bending direction `e_n = e_a × e_b` (body frame).
+    pub normal: Vector3<f64>,
+    /// The section's rotation axes `e_n`, `−e_b`, `e_a` (body frame).
+    rot_axes: [Axis; 3],
 }
 
 impl StationConsts {
@@ -186,6 +236,8 @@ impl StationConsts {
             bend,
             lin: link.beam.linear_shape(x),
             gram_local,
+            normal: link.normal(),
+            rot_axes: [Axis::new(link.normal()), Axis::new(-link.bending.into_inner()), Axis::new(link.axis.into_inner())],
         }
     }
 }
@@ -201,6 +253,8 @@ impl StationConsts {
 pub struct Shortening {
     /// Per flexible link, per bending plane (empty without the shortening).
     planes: Vec<Vec<NodeGram>>,
+    /// Some link keeps the shortening (else there is nothing to update).
+    any: bool,
 }
 
 /// The node sums of one bending plane (see [`Shortening`]).
@@ -221,7 +275,7 @@ struct NodeGram {
 impl Shortening {
     /// Storage for `model` (zeros until [`Shortening::update`]).
     pub fn new(model: &Model) -> Self {
-        let planes = model
+        let planes: Vec<Vec<NodeGram>> = model
             .flexible
             .iter()
             .map(|l| {
@@ -233,12 +287,16 @@ impl Shortening {
                 vec![node; l.bending_planes]
             })
             .collect();
-        Shortening { planes }
+        let any = planes.iter().any(|p| !p.is_empty());
+        Shortening { planes, any }
     }
 
     /// Node sums at `(q, u)`: `G(x_0) = 0`, then
     /// `G(x_{e+1}) q = G(x_e) q + B_e q`, `qᵀ G(x_{e+1}) q = qᵀ G(x_e) q + q_eᵀ B_e q_e`, …
     pub fn update(&mut self, model: &Model, kc: &KinConsts, q: &[f64], u: &[f64]) {
+        if !self.any {
+            return;
+        }
         for (f, link) in model.flexible.iter().enumerate() {
             let blocks = &kc.gram_elements[f];
             let nb = link.beam.n_dof();
@@ -285,7 +343,7 @@ pub(crate) struct SectionPoint {
 /// `sh` holds the node sums of the shortening at `(q, u)` ([`Shortening::update`]).
 pub(crate) fn section_point(model: &Model, sc: &StationConsts, q: &[f64], u: &[f64], sh: &Shortening, parts: &mut Vec<(usize, Vector3<f64>)>) -> SectionPoint {
     let link = &model.flexible[sc.flex];
-    let (ea, eb, en) = (link.axis.into_inner(), link.bending.into_inner(), link.normal());
+    let (ea, eb, en) = (link.axis.into_inner(), link.bending.into_inner(), sc.normal);
     let o = link.coord_offset;
     parts.clear();
     let mut pos = sc.x * ea;
@@ -401,12 +459,13 @@ pub(crate) fn section_rotation(model: &Model, sc: &StationConsts, q: &[f64], u: 
     parts.clear();
     let o = link.coord_offset;
     let slopes = || sc.bend.entries().iter().map(|e| (e.dof, e.dn));
-    rotate_about(r, &link.normal(), o + link.bending_offset(0), slopes(), q, u, parts, true);
+    let [an, ab, aa] = &sc.rot_axes;
+    rotate_about(r, an, o + link.bending_offset(0), slopes(), q, u, parts, true);
     if link.bending_planes == 2 {
-        rotate_about(r, &-link.bending.into_inner(), o + link.bending_offset(1), slopes(), q, u, parts, true);
+        rotate_about(r, ab, o + link.bending_offset(1), slopes(), q, u, parts, true);
     }
     if let Some(t) = link.torsion_offset() {
-        rotate_about(r, &link.axis, o + t, sc.lin.entries().iter().map(|e| (e.dof, e.n)), q, u, parts, twist);
+        rotate_about(r, aa, o + t, sc.lin.entries().iter().map(|e| (e.dof, e.n)), q, u, parts, twist);
     }
 }
 
@@ -417,7 +476,7 @@ pub(crate) fn section_rotation(model: &Model, sc: &StationConsts, q: &[f64], u: 
 #[inline(always)]
 fn rotate_about(
     r: &mut SectionRotation,
-    axis_local: &Vector3<f64>,
+    axis_local: &Axis,
     base: usize,
     entries: impl Iterator<Item = (usize, f64)>,
     q: &[f64],
@@ -425,7 +484,7 @@ fn rotate_about(
     parts: &mut Vec<(usize, Vector3<f64>)>,
     rotate: bool,
 ) {
-    let axis_n = r.rot * axis_local;
+    let axis_n = axis_local.in_frame(&r.rot);
     let (mut angle, mut rate) = (0.0, 0.0);
     for (dof, c) in entries {
         let g = base + dof;
@@ -437,7 +496,7 @@ fn rotate_about(
     r.alpha_rem += r.omega.cross(&w_rel);
     r.omega += w_rel;
     if rotate {
-        r.rot *= Rotation3::from_axis_angle(&Unit::new_unchecked(*axis_local), angle).into_inner();
+        axis_local.post_rotate(&mut r.rot, angle);
     }
 }
 
@@ -455,12 +514,28 @@ pub struct KinConsts {
     /// Per flexible link that keeps the shortening (else empty), per element
     /// `e`: `B_e = ∫_{x_e}^{x_{e+1}} N'N'ᵀ = G(x_{e+1}) − G(x_e)` on its dofs.
     pub gram_elements: Vec<Vec<GramBlock>>,
+    /// Per joint: its origin's fixed offset and rotation.
+    pub joint_frames: Vec<JointFrame>,
+}
+
+/// A joint's fixed origin `(t, R_o)` in the parent frame, as the kinematics
+/// apply it: the offset from the attachment point (on a flexible parent, the
+/// part of `t` off the axis: the station carries the rest), and `R_o` unless
+/// it is the identity.
+#[derive(Debug, Clone)]
+pub struct JointFrame {
+    /// Offset to shift the attachment point by (parent or section frame), `None` if zero.
+    pub shift: Option<Vector3<f64>>,
+    /// `R_o`, `None` if it is the identity.
+    pub rot: Option<Matrix3<f64>>,
+    /// The joint axis (child frame).
+    pub axis: Axis,
 }
 
 impl KinConsts {
     /// Evaluate the attachment stations of `model`'s joints.
     pub fn new(model: &Model) -> Self {
-        let joint_stations = model
+        let joint_stations: Vec<Option<StationConsts>> = model
             .joints
             .iter()
             .map(|j| {
@@ -482,7 +557,21 @@ impl KinConsts {
                 (0..l.beam.n_elements()).map(|e| GramBlock::difference(&l.beam, e, &g[e], &g[e + 1])).collect()
             })
             .collect();
-        KinConsts { joint_stations, deps: crate::dependencies(model), gram_elements }
+        let joint_frames = model
+            .joints
+            .iter()
+            .zip(&joint_stations)
+            .map(|(j, st)| {
+                let t = j.origin.translation.vector;
+                let t = match st {
+                    None => t,
+                    Some(sc) => t - sc.x * model.flexible[sc.flex].axis.into_inner(),
+                };
+                let r = j.origin.rotation.to_rotation_matrix().into_inner();
+                JointFrame { shift: (t != Vector3::zeros()).then_some(t), rot: (r != Matrix3::identity()).then_some(r), axis: Axis::new(j.axis.into_inner()) }
+            })
+            .collect();
+        KinConsts { joint_stations, deps: crate::dependencies(model), gram_elements, joint_frames }
     }
 }
 
@@ -496,8 +585,8 @@ pub fn fwd_kinematics(model: &Model, kc: &KinConsts, q: &[f64], u: &[f64], frame
             let f = &mut frames[k];
             f.rot = Matrix3::identity();
             f.pos = Vector3::zeros();
-            f.omega_partial.fill(0.0);
-            f.vel_partial.fill(0.0);
+            f.omega_partial.as_mut_slice().fill(0.0);
+            f.vel_partial.as_mut_slice().fill(0.0);
             f.omega = Vector3::zeros();
             f.vel = Vector3::zeros();
             f.alpha_rem = Vector3::zeros();
@@ -512,35 +601,30 @@ pub fn fwd_kinematics(model: &Model, kc: &KinConsts, q: &[f64], u: &[f64], frame
         a.copy_from(&done[joint.parent]);
         // Every partial of the frames built here vanishes outside the body's dependencies.
         let cols = &kc.deps[k];
-        let t_off = joint.origin.translation.vector;
-        let r_off = joint.origin.rotation.to_rotation_matrix().into_inner();
-        match &kc.joint_stations[j] {
-            None => {
-                let d = a.rot * t_off;
-                a.shift_origin(&d, cols);
-                a.rot *= r_off;
-            }
-            Some(sc) => {
-                let link = &model.flexible[sc.flex];
-                let t_perp = t_off - sc.x * link.axis.into_inner();
-                apply_section(model, sc, q, u, sh, a, cols, parts);
-                let d = a.rot * t_perp;
-                a.shift_origin(&d, cols);
-                a.rot *= r_off;
-            }
+        if let Some(sc) = &kc.joint_stations[j] {
+            apply_section(model, sc, q, u, sh, a, cols, parts);
+        }
+        let jf = &kc.joint_frames[j];
+        if let Some(t) = &jf.shift {
+            let d = a.rot * t;
+            a.shift_origin(&d, cols);
+        }
+        if let Some(r_off) = &jf.rot {
+            a.rot *= r_off;
         }
         // Joint motion A → body frame.
-        let axis_n = a.rot * joint.axis.into_inner();
         match (joint.kind, joint.coord) {
             (JointKind::Revolute | JointKind::Continuous, Some(c)) => {
+                let axis_n = jf.axis.in_frame(&a.rot);
                 let (qj, uj) = (q[c], u[c]);
                 add_col(&mut a.omega_partial, c, &axis_n);
                 let w_rel = axis_n * uj;
                 a.alpha_rem += a.omega.cross(&w_rel);
                 a.omega += w_rel;
-                a.rot *= Rotation3::from_axis_angle(&joint.axis, qj).into_inner();
+                jf.axis.post_rotate(&mut a.rot, qj);
             }
             (JointKind::Prismatic, Some(c)) => {
+                let axis_n = jf.axis.in_frame(&a.rot);
                 let (qj, uj) = (q[c], u[c]);
                 let d = axis_n * qj;
                 let omega_a = a.omega;

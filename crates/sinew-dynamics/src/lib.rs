@@ -33,7 +33,7 @@ pub mod kinematics;
 pub mod linearize;
 mod shape_integrals;
 
-use nalgebra::{Cholesky, DMatrix, DVector, DVectorView, Dyn, Matrix3xX, Vector3};
+use nalgebra::{DMatrix, DVector, DVectorView, Dim, Dyn, Matrix, Matrix3xX, VecStorage, Vector3};
 use sinew_model::Model;
 use sinew_muscle::MuscleOutputs;
 
@@ -133,7 +133,7 @@ pub struct Workspace {
     /// Generalized accelerations.
     pub udot: DVector<f64>,
     /// Cholesky factor of `M` (or of `M_ff` with prescribed coordinates, for `cache.driven`).
-    chol: Option<Cholesky<f64, Dyn>>,
+    chol: Option<CholFactor>,
     /// `f` before the joint torques and the path/contact forces are added (stage 4's own terms).
     forcing_body: DVector<f64>,
     /// Scratch of stage 5 with prescribed coordinates.
@@ -199,6 +199,101 @@ fn same_bits(a: &[f64], b: &[f64]) -> bool {
     a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
 }
 
+/// Cholesky factor `A = L Lᵀ` of a symmetric positive definite matrix (the
+/// mass matrix or its free block), `L` column-major in `l` (upper part unused).
+/// Left-looking, column by column (Golub & Van Loan, *Matrix Computations*,
+/// alg. 4.2.1, gaxpy form), in place of nalgebra's generic factor: no
+/// reallocation or resizing per factorization, and on the small mass matrices
+/// of a few links plain scalar loops.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct CholFactor {
+    n: usize,
+    l: Vec<f64>,
+}
+
+/// Size up to which [`CholFactor::factor`] updates entry by entry.
+const SMALL_CHOLESKY: usize = 12;
+
+impl CholFactor {
+    /// Factor the lower triangle of the `n × n` column-major `a`, or of its
+    /// submatrix on the rows and columns `sub` (ascending). `false` if it is
+    /// not positive definite (then the factor is unusable).
+    fn factor(&mut self, n: usize, a: &[f64], sub: Option<&[usize]>) -> bool {
+        let m = sub.map_or(n, <[usize]>::len);
+        self.n = m;
+        self.l.resize(m * m, 0.0);
+        for j in 0..m {
+            let (done, rest) = self.l.split_at_mut(j * m);
+            let cj = &mut rest[j..m];
+            let src = &a[sub.map_or(j, |s| s[j]) * n..][..n];
+            match sub {
+                None => cj.copy_from_slice(&src[j..]),
+                Some(s) => cj.iter_mut().zip(&s[j..]).for_each(|(d, &r)| *d = src[r]),
+            }
+            // l_j = a_j − Σ_{k<j} L_jk l_k (rows j..m), each entry summed in
+            // ascending k either way: by whole columns (vectorizable) or, on a
+            // small matrix, where setting up vector loops costs more than
+            // they save, entry by entry.
+            if m > SMALL_CHOLESKY {
+                for ck in done.chunks_exact(m) {
+                    let ljk = ck[j];
+                    if ljk != 0.0 {
+                        cj.iter_mut().zip(&ck[j..]).for_each(|(d, &lk)| *d -= ljk * lk);
+                    }
+                }
+            } else {
+                for (i, d) in (j..m).zip(cj.iter_mut()) {
+                    for k in 0..j {
+                        let ljk = done[k * m + j];
+                        if ljk != 0.0 {
+                            *d -= ljk * done[k * m + i];
+                        }
+                    }
+                }
+            }
+            let d = cj[0];
+            if d.is_nan() || d <= 0.0 {
+                return false;
+            }
+            let s = d.sqrt();
+            cj[0] = s;
+            cj[1..].iter_mut().for_each(|v| *v /= s);
+        }
+        true
+    }
+
+    /// `x = A⁻¹ b` in place, for one right-hand side of length `n`:
+    /// `L y = b` forward, then `Lᵀ x = y` backward.
+    fn solve_slice(&self, b: &mut [f64]) {
+        let (m, l) = (self.n, &self.l[..]);
+        assert_eq!(b.len(), m);
+        for j in 0..m {
+            let yj = b[j] / l[j * m + j];
+            b[j] = yj;
+            for i in j + 1..m {
+                b[i] -= l[j * m + i] * yj;
+            }
+        }
+        for j in (0..m).rev() {
+            let mut x = b[j];
+            for i in j + 1..m {
+                x -= l[j * m + i] * b[i];
+            }
+            b[j] = x / l[j * m + j];
+        }
+    }
+
+    /// `X = A⁻¹ B` in place, column by column (`B` with `n` rows).
+    pub(crate) fn solve_mut<C: Dim>(&self, b: &mut Matrix<f64, Dyn, C, VecStorage<f64, Dyn, C>>) {
+        if self.n == 0 {
+            return;
+        }
+        for col in b.as_mut_slice().chunks_exact_mut(self.n) {
+            self.solve_slice(col);
+        }
+    }
+}
+
 /// Constants of one flexible link derived from the model once.
 #[derive(Debug, Clone)]
 struct BeamConsts {
@@ -207,6 +302,9 @@ struct BeamConsts {
     stiffness: DMatrix<f64>,
     /// `∫ γ N Nᵀ` per bending plane (distributed viscous damping), `β K` for twist and stretch.
     damping: DMatrix<f64>,
+    /// The nonzero entries of `stiffness` and `damping` as `(row, column, K, C)`
+    /// (local indices): stage 4 needs only these.
+    elastic: Vec<(usize, usize, f64, f64)>,
     /// Gauss points: station constants and weight [m].
     points: Vec<(StationConsts, f64)>,
     /// Per Gauss point: `(√m_p, √i_p)`, the square roots of its mass
@@ -243,7 +341,12 @@ impl BeamConsts {
         let points: Vec<(StationConsts, f64)> = l.beam.quadrature().into_iter().map(|(x, w)| (StationConsts::new(model, f, x), w)).collect();
         let sqrt_mass = points.iter().map(|(_, w)| ((l.mass_per_length * w).sqrt(), (l.rotary_inertia_per_length * w).sqrt())).collect();
         let shape = shape_integrals::ShapeIntegrals::new(model, f, &points);
-        BeamConsts { stiffness, damping, points, sqrt_mass, shape }
+        let elastic = (0..nd)
+            .flat_map(|r| (0..nd).map(move |c| (r, c)))
+            .map(|(r, c)| (r, c, stiffness[(r, c)], damping[(r, c)]))
+            .filter(|&(_, _, k, d)| k != 0.0 || d != 0.0)
+            .collect();
+        BeamConsts { stiffness, damping, elastic, points, sqrt_mass, shape }
     }
 }
 
@@ -733,29 +836,29 @@ impl<'m> Dynamics<'m> {
                 // The carrier's speeds see the Gauss points as one deformed rigid
                 // cloud: Σ m = m, Σ m r = S, Σ m (|r|²1 − r rᵀ) = J, Σ F, Σ r × F
                 // (+ the sections' inertia). The link's own speeds are summed point
-                // by point over the partials each point has (body frame: the
-                // products are rotation invariant), or, with kinematics linear in
-                // q, all particles at once by the shape integrals (the sections'
-                // inertia still point by point: their rotation is not linear).
+                // by point over the partials each point has, or, with kinematics
+                // linear in q, all particles at once by the shape integrals (the
+                // sections' inertia still point by point: their rotation is not
+                // linear). All in the body frame (the products are rotation
+                // invariant): ω_b = Rᵀ ω, α_b = Rᵀ α̃, a_b = Rᵀ (g − ã), and the
+                // carrier's partials Rᵀ V_r, Rᵀ Ω_r.
                 let shape = if self.point_assembly { None } else { bc.shape.as_ref() };
+                let (omega, alpha, a) = (rt * fr.omega, rt * fr.alpha_rem, rt * (g - fr.acc_rem));
                 let mut mtot = 0.0;
                 let mut s1 = Vector3::zeros();
                 let mut jm = Matrix3::zeros();
                 let mut ftot = Vector3::zeros();
                 let mut mom = Vector3::zeros();
-                let mut isum = Matrix3::zeros();
                 ws.agg.clear();
                 ws.agg.resize(nf, [0.0; 6]);
                 if let Some(sh) = shape {
-                    // Body frame: ω_b = Rᵀ ω, α_b = Rᵀ α̃, a_b = Rᵀ (g − ã).
-                    let (omega, alpha, a) = (rt * fr.omega, rt * fr.alpha_rem, rt * (g - fr.acc_rem));
                     let cloud = sh.evaluate(q, u, &omega, &alpha, &a, ws.forcing.as_mut_slice(), mass.then_some(&mut ws.agg[..]));
-                    ftot = fr.rot * cloud.force;
-                    mom = fr.rot * cloud.moment;
+                    ftot = cloud.force;
+                    mom = cloud.moment;
                     if mass {
                         mtot = sh.mass();
-                        s1 = fr.rot * cloud.s;
-                        jm = fr.rot * cloud.j * rt;
+                        s1 = cloud.s;
+                        jm = cloud.j;
                         sh.add_own_mass(&mut ws.mass);
                     }
                 }
@@ -764,16 +867,16 @@ impl<'m> Dynamics<'m> {
                     if shape.is_none() {
                         let sp = kinematics::section_point(m, sc, q, u, &ws.shortening, &mut ws.parts);
                         let pm = link.mass_per_length * wq;
-                        // Beam particle: r = R p, V_i = V + Ω × r + R ∂ṗ/∂u_i.
-                        let r = fr.rot * sp.pos;
-                        let acc = fr.point_remainder(&r, &(fr.rot * sp.vel)) + fr.rot * sp.acc;
-                        let force: Vector3<f64> = pm * (g - acc);
+                        // Beam particle at p (body frame), V_i = R (Rᵀ V + Rᵀ Ω × p + ∂ṗ/∂u_i),
+                        // F = m (a_b − α_b × p − ω_b × (ω_b × p) − 2 ω_b × ṗ − p̈).
+                        let r = sp.pos;
+                        let acc = alpha.cross(&r) + omega.cross(&omega.cross(&r)) + 2.0 * omega.cross(&sp.vel) + sp.acc;
+                        let force: Vector3<f64> = pm * (a - acc);
                         ftot += force;
                         mom += r.cross(&force);
-                        // Own forcing: f_g += R v_g·F = v_g·Rᵀ F.
-                        let fb = rt * force;
+                        // Own forcing: f_g += v_g·F.
                         for (gi, v) in &ws.parts {
-                            ws.forcing[*gi] += v.dot(&fb);
+                            ws.forcing[*gi] += v.dot(&force);
                         }
                         if mass {
                             mtot += pm;
@@ -786,7 +889,7 @@ impl<'m> Dynamics<'m> {
                                 ws.point_v.push((sm * v).into());
                                 ws.point_idx.push(*gi);
                                 let a = &mut ws.agg[gi - o];
-                                let (mv, pv) = (pm * v, pm * sp.pos.cross(v));
+                                let (mv, pv) = (pm * v, pm * r.cross(v));
                                 for k in 0..3 {
                                     a[k] += mv[k];
                                     a[3 + k] += pv[k];
@@ -798,21 +901,21 @@ impl<'m> Dynamics<'m> {
                     if link.rotary_inertia_per_length > 0.0 {
                         // The section as a thin rigid slice with inertia i_p w about its
                         // axis e: rank one, I = i e eᵀ; W_g its partial angular velocities
-                        // (e = R_s e_a needs no twist rotation).
+                        // (e = R_s e_a needs no twist rotation). World frame, e_b = Rᵀ e.
                         let mut sr = kinematics::SectionRotation { rot: fr.rot, omega: fr.omega, alpha_rem: fr.alpha_rem };
                         kinematics::section_rotation(m, sc, q, u, &mut sr, &mut ws.parts, false);
                         let e = sr.rot * link.axis.into_inner();
                         let ip = link.rotary_inertia_per_length * wq;
                         let inertia = ip * e * e.transpose();
                         let torque = -(inertia * sr.alpha_rem + sr.omega.cross(&(inertia * sr.omega)));
-                        mom += torque;
+                        mom += rt * torque;
                         for (gr, wr) in &ws.parts {
                             ws.forcing[*gr] += wr.dot(&torque);
                         }
                         if mass {
-                            isum += inertia;
-                            // Own × own: i (e·W_g)(e·W_h); carrier coupling I W_g = i (e·W_g) e.
                             let eb = rt * e;
+                            jm += ip * eb * eb.transpose();
+                            // Own × own: i (e·W_g)(e·W_h); carrier coupling Rᵀ I W_g = i (e·W_g) e_b.
                             ws.point_w.clear();
                             ws.point_idx.clear();
                             for (gr, wr) in &ws.parts {
@@ -828,35 +931,32 @@ impl<'m> Dynamics<'m> {
                         }
                     }
                 }
-                // Carrier forcing: V_r·Σ F + Ω_r·Σ (r × F + torques).
+                // Carrier forcing: V_r·Σ F + Ω_r·Σ (r × F + torques), body frame.
+                ws.six_b.clear();
                 for &rr in deps {
-                    ws.forcing[rr] += col(&fr.vel_partial, rr).dot(&ftot) + col(&fr.omega_partial, rr).dot(&mom);
+                    let (v, w) = (rt * col(&fr.vel_partial, rr), rt * col(&fr.omega_partial, rr));
+                    ws.forcing[rr] += v.dot(&ftot) + w.dot(&mom);
+                    if mass {
+                        ws.six_b.push(six(&v, &w));
+                    }
                 }
                 if mass {
                     // Carrier × carrier: [V; Ω]_r · [m V + Ω × S; S × V + J Ω]_c, that is
                     // Σ m (V_r + Ω_r × r)·(V_c + Ω_c × r) + Ω_rᵀ Σ I Ω_c.
-                    let jt = jm + isum;
-                    ws.six_b.clear();
                     ws.six_c.clear();
-                    for &rr in deps {
-                        let (v, w) = (col(&fr.vel_partial, rr), col(&fr.omega_partial, rr));
-                        ws.six_b.push(six(&v, &w));
-                        ws.six_c.push(six(&(mtot * v + w.cross(&s1)), &(s1.cross(&v) + jt * w)));
+                    for b in &ws.six_b {
+                        let (v, w) = (Vector3::new(b[0], b[1], b[2]), Vector3::new(b[3], b[4], b[5]));
+                        ws.six_c.push(six(&(mtot * v + w.cross(&s1)), &(s1.cross(&v) + jm * w)));
                     }
                     add_sym_pairs(&mut ws.mass, deps, &ws.six_b, &ws.six_c);
-                    // Carrier × own: [V; Ω]_r · R [Σ m v_g; Σ (m p × v_g) + Rᵀ I W_g].
-                    for a in ws.agg.iter_mut() {
-                        let (a0, a1) = (fr.rot * Vector3::new(a[0], a[1], a[2]), fr.rot * Vector3::new(a[3], a[4], a[5]));
-                        *a = six(&a0, &a1);
-                    }
+                    // Carrier × own: [V; Ω]_r · [Σ m v_g; Σ (m p × v_g) + I W_g] (body frame).
                     add_cross_pairs(&mut ws.mass, deps, &ws.six_b, o, &ws.agg);
                 }
-                let (kmat, cmat) = (&bc.stiffness, &bc.damping);
-                let qf = DVectorView::from_slice(&q[o..o + nf], nf);
-                let uf = DVectorView::from_slice(&u[o..o + nf], nf);
-                let mut rows = ws.forcing.rows_mut(o, nf);
-                rows.gemv(-1.0, kmat, &qf, 1.0);
-                rows.gemv(-1.0, cmat, &uf, 1.0);
+                // Elastic and damping forces −K q_f − C u_f (their nonzero entries).
+                let fs = ws.forcing.as_mut_slice();
+                for &(r, c, k, d) in &bc.elastic {
+                    fs[o + r] -= k * q[o + c] + d * u[o + c];
+                }
             }
         }
         if mass {
@@ -874,11 +974,14 @@ impl<'m> Dynamics<'m> {
     /// `f = f_body + τ + Q`: the joint torques of stage 2, the path and contact forces.
     fn add_applied(&mut self) {
         let ws = &mut self.ws;
-        ws.forcing.copy_from(&ws.forcing_body);
-        for (c, t) in ws.joint_torque.iter().enumerate() {
-            ws.forcing[c] += t;
+        let f = ws.forcing.as_mut_slice();
+        f.copy_from_slice(ws.forcing_body.as_slice());
+        for (f, t) in f.iter_mut().zip(&ws.joint_torque) {
+            *f += t;
         }
-        ws.forcing += &ws.gen_force;
+        for (f, q) in f.iter_mut().zip(ws.gen_force.as_slice()) {
+            *f += q;
+        }
     }
 
     /// Stage 5, `(M, f) ⇒ u̇ = M⁻¹ f` (Cholesky; `M` is symmetric positive
@@ -900,28 +1003,19 @@ impl<'m> Dynamics<'m> {
         if !reuse {
             ws.cache.driven.clear();
             ws.cache.driven.extend(prescribed.iter().map(|p| p.coord));
-            // Factor a copy held in the workspace (its storage is reused: no allocation).
-            let mut buf = match ws.chol.take() {
-                Some(c) => c.unpack(),
-                None => DMatrix::zeros(0, 0),
-            };
-            if prescribed.is_empty() {
-                buf.resize_mut(n, n, 0.0);
-                buf.copy_from(&ws.mass);
+            // Factor into the storage held in the workspace (no allocation).
+            let mut chol = ws.chol.take().unwrap_or_default();
+            let ok = if prescribed.is_empty() {
+                chol.factor(n, ws.mass.as_slice(), None)
             } else {
                 ws.free.clear();
                 ws.free.extend((0..n).filter(|&c| !prescribed.iter().any(|p| p.coord == c)));
-                let nf = ws.free.len();
-                buf.resize_mut(nf, nf, 0.0);
-                let (ms, bs) = (ws.mass.as_slice(), buf.as_mut_slice());
-                for (b, &c) in ws.free.iter().enumerate() {
-                    let (dst, src) = (&mut bs[b * nf..(b + 1) * nf], &ms[c * n..(c + 1) * n]);
-                    for (d, &r) in dst.iter_mut().zip(&ws.free) {
-                        *d = src[r];
-                    }
-                }
+                chol.factor(n, ws.mass.as_slice(), Some(&ws.free))
+            };
+            if !ok {
+                return Err(DynamicsError::SingularMassMatrix);
             }
-            ws.chol = Some(buf.cholesky().ok_or(DynamicsError::SingularMassMatrix)?);
+            ws.chol = Some(chol);
         }
         let chol = ws.chol.as_ref().expect("factored above");
         if prescribed.is_empty() {
@@ -1199,11 +1293,14 @@ fn six(a: &Vector3<f64>, b: &Vector3<f64>) -> Six {
 #[inline]
 fn dot_k<const D: usize>(a: &[f64; D], b: &[f64; D]) -> f64 {
     let (mut even, mut odd) = (0.0, 0.0);
-    for k in (0..D).step_by(2) {
+    let mut k = 0;
+    while k + 1 < D {
         even += a[k] * b[k];
-        if k + 1 < D {
-            odd += a[k + 1] * b[k + 1];
-        }
+        odd += a[k + 1] * b[k + 1];
+        k += 2;
+    }
+    if k < D {
+        even += a[k] * b[k];
     }
     even + odd
 }

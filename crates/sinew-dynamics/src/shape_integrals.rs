@@ -80,6 +80,11 @@ pub(crate) struct ShapeIntegrals {
     mxx: f64,
     coords: Vec<Coord>,
     pairs: Vec<Pair>,
+    /// The fields that have coordinates (ascending): the components on `D` a
+    /// particle's relative velocity can have.
+    fields: Vec<usize>,
+    /// `0` (the undeformed axis `x e_a`) and `fields`: the components its position can have.
+    comps: Vec<usize>,
     /// Own × own mass `∫ρ Φ_g·Φ_h = M_gh (D_k(g)·D_k(h))`, the nonzero entries
     /// with `g ≤ h` as `(g, h, value)` (indices in `q`).
     own_mass: Vec<(usize, usize, f64)>,
@@ -164,7 +169,9 @@ impl ShapeIntegrals {
             }
             coords.push(Coord { g: o + i, local: i, field: k, n1: n1[i], nx: nx[i], row: start..pairs.len() });
         }
-        Some(ShapeIntegrals { dirs, gram, cross, mass, mx, mxx, coords, pairs, own_mass })
+        let fields: Vec<usize> = (0..3).filter(|&k| coords.iter().any(|c| c.field == k)).collect();
+        let comps = (0..3).filter(|&k| k == 0 || fields.contains(&k)).collect();
+        Some(ShapeIntegrals { dirs, gram, cross, mass, mx, mxx, coords, pairs, fields, comps, own_mass })
     }
 
     /// `m = ∫ρ` [kg].
@@ -210,21 +217,26 @@ impl ShapeIntegrals {
     /// ∫ρ p × F = S × a − J α − ω × (J ω) − 2 (tr(N) ω − N ω).
     /// ```
     ///
+    /// Every sum runs over the fields the link has only (the components of
+    /// `p` and `w` on the other directions vanish); `N` enters only through
+    /// `tr N = Σ N_kl D_k·D_l` and `N ω = Σ N_kl D_k (D_l·ω)` and is not formed.
     /// `f` does not depend on `agg` (bitwise the same operations).
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn evaluate(&self, q: &[f64], u: &[f64], omega: &Vector3<f64>, alpha: &Vector3<f64>, a: &Vector3<f64>, forcing: &mut [f64], mut agg: Option<&mut [Six]>) -> Cloud {
         let d = &self.dirs;
+        let (fields, comps) = (&self.fields[..], &self.comps[..]);
         let w2 = omega.norm_squared();
         let dw = d.map(|x| x.dot(omega));
-        let da = d.map(|x| x.dot(a));
-        let (kal, kw) = (d.map(|x| x.cross(alpha)), d.map(|x| x.cross(omega)));
-        // f_g = n1_g da_k + Σ_l (P_g)_l β_kl + (V_g)_l γ_kl, with (·)_l the components on D_l.
-        let mut beta = [[0.0; 3]; 3];
-        let mut gamma = [[0.0; 3]; 3];
-        for k in 0..3 {
-            for l in 0..3 {
-                beta[k][l] = -d[l].dot(&kal[k]) - dw[k] * dw[l] + w2 * self.gram[k][l];
-                gamma[k][l] = -2.0 * d[l].dot(&kw[k]);
+        // f_g = n1_g da_k + Σ_l (P_g)_l β_kl + (V_g)_l γ_kl, with (·)_l the components on D_l,
+        // D_l·(D_k × α) = α·(D_l × D_k); only the fields present (the rest vanish).
+        let (mut da, mut beta, mut gamma) = ([0.0; 3], [[0.0; 3]; 3], [[0.0; 3]; 3]);
+        for &k in fields {
+            da[k] = d[k].dot(a);
+            for &l in comps {
+                beta[k][l] = -alpha.dot(&self.cross[l][k]) - dw[k] * dw[l] + w2 * self.gram[k][l];
+            }
+            for &l in fields {
+                gamma[k][l] = -2.0 * omega.dot(&self.cross[l][k]);
             }
         }
         // Components on D: S, ∫ρ w, ∫ρ x c_l, E, N.
@@ -241,27 +253,37 @@ impl ShapeIntegrals {
             s[k] += c.n1 * qg;
             w1[k] += c.n1 * ug;
             xc[k] += c.nx * qg;
-            for l in 0..3 {
+            for &l in comps {
                 e[k][l] += qg * y[l];
                 nm[k][l] += ug * y[l];
             }
             if let Some(agg) = agg.as_deref_mut() {
-                let t = self.cross[0][k] * y[0] + self.cross[1][k] * y[1] + self.cross[2][k] * y[2];
+                let t = comps.iter().fold(Vector3::zeros(), |t, &l| t + self.cross[l][k] * y[l]);
                 agg[c.local] = six(&(c.n1 * d[k]), &t);
             }
         }
-        for l in 0..3 {
+        for &l in comps {
             e[0][l] += xc[l];
         }
-        let dm = Matrix3::from_columns(d);
-        let on_d = |v: &[f64; 3]| d[0] * v[0] + d[1] * v[1] + d[2] * v[2];
-        let ec = Matrix3::from_fn(|k, l| 0.5 * (e[k][l] + e[l][k]));
-        let eb = dm * ec * dm.transpose();
-        let nb = dm * Matrix3::from_fn(|k, l| nm[k][l]) * dm.transpose();
-        let j = Matrix3::identity() * eb.trace() - eb;
+        let on_d = |v: &[f64; 3]| comps.iter().fold(Vector3::zeros(), |t, &k| t + d[k] * v[k]);
+        // E_b = Σ e_kl D_k D_lᵀ symmetrized, N_b ω = Σ nm_kl D_k (D_l·ω), and their traces.
+        let (mut eb, mut tr_e, mut nw, mut tr_n) = (Matrix3::zeros(), 0.0, Vector3::zeros(), 0.0);
+        for &k in comps {
+            let (mut row, mut nwk) = (Vector3::zeros(), 0.0);
+            for &l in comps {
+                row += d[l] * e[k][l];
+                tr_e += e[k][l] * self.gram[k][l];
+                nwk += nm[k][l] * dw[l];
+                tr_n += nm[k][l] * self.gram[k][l];
+            }
+            eb += d[k] * row.transpose();
+            nw += d[k] * nwk;
+        }
+        let eb = 0.5 * (eb + eb.transpose());
+        let j = Matrix3::identity() * tr_e - eb;
         let sb = on_d(&s);
         let force = self.mass * a - alpha.cross(&sb) - omega.cross(&omega.cross(&sb)) - 2.0 * omega.cross(&on_d(&w1));
-        let moment = sb.cross(a) - j * alpha - omega.cross(&(j * omega)) - 2.0 * (omega * nb.trace() - nb * omega);
+        let moment = sb.cross(a) - j * alpha - omega.cross(&(j * omega)) - 2.0 * (omega * tr_n - nw);
         Cloud { s: sb, j, force, moment }
     }
 }
