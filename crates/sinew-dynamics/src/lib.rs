@@ -620,21 +620,27 @@ impl<'m> Dynamics<'m> {
         let mut result = Ok(());
         for (i, mu) in m.muscles.iter().enumerate() {
             let geometric = !self.muscle_anchors[i].is_empty();
-            let l_mt = self.path_length(i, q);
+            let mut arms = [0.0; KEPT_ARMS];
+            let l_mt = if geometric { self.path_length(i, q) } else { polynomial_length_and_arms(m, i, q, &mut arms) };
             let exc = inputs.excitations.get(i).copied().unwrap_or(0.0);
             let state = [ms[3 * i], ms[3 * i + 1], ms[3 * i + 2]];
-            let (rates, out) = match mu.mtu.derivatives(exc, state, l_mt) {
-                Ok(v) => v,
+            let ft = match mu.mtu.derivatives(exc, state, l_mt) {
+                Ok((rates, out)) => {
+                    self.ws.muscle_length[i] = l_mt;
+                    self.ws.muscle_rates[i] = rates;
+                    self.ws.muscles[i] = out;
+                    out.tendon_force
+                }
                 Err(source) => {
                     result = Err(DynamicsError::Muscle { name: mu.name.clone(), source });
                     break;
                 }
             };
-            let ft = out.tendon_force;
             if !geometric {
-                for (j, arm) in &mu.moment_arms {
+                for (k, (j, arm)) in mu.moment_arms.iter().enumerate() {
                     if let Some(c) = m.joints[*j].coord {
-                        tau[c] += arm.moment_arm(q[c]) * ft;
+                        let r = arms.get(k).copied().unwrap_or_else(|| arm.moment_arm(q[c]));
+                        tau[c] += r * ft;
                     }
                 }
             } else if ft != 0.0 {
@@ -642,9 +648,6 @@ impl<'m> Dynamics<'m> {
                     apply_point_force(self.anchor_frame(a), &self.anchor_deps[a], &self.anchor_position(a), &f, gf.as_mut_slice());
                 });
             }
-            self.ws.muscle_length[i] = l_mt;
-            self.ws.muscle_rates[i] = rates;
-            self.ws.muscles[i] = out;
         }
         for p in &m.passive_moments {
             if let Some(c) = m.joints[p.joint].coord {
@@ -1278,6 +1281,28 @@ fn polynomial_length(model: &Model, i: usize, q: &[f64]) -> f64 {
     for (j, arm) in &mu.moment_arms {
         if let Some(c) = model.joints[*j].coord {
             l -= arm.integral(q[c]);
+        }
+    }
+    l
+}
+
+/// How many moment arms per muscle [`Dynamics::fwd_actuation`] keeps from the length
+/// pass (the rest are evaluated again for the torque).
+const KEPT_ARMS: usize = 4;
+
+/// [`polynomial_length`] (bitwise), also writing `r_j(q_j)` of the muscle's `k`-th
+/// moment arm to `arms[k]` where `arms` has room (the length integral and the arm
+/// share the powers of `q_j`).
+fn polynomial_length_and_arms(model: &Model, i: usize, q: &[f64], arms: &mut [f64]) -> f64 {
+    let mu = &model.muscles[i];
+    let mut l = mu.length_at_zero;
+    for (k, (j, arm)) in mu.moment_arms.iter().enumerate() {
+        if let Some(c) = model.joints[*j].coord {
+            let (int, r) = arm.integral_and_moment_arm(q[c]);
+            l -= int;
+            if let Some(slot) = arms.get_mut(k) {
+                *slot = r;
+            }
         }
     }
     l

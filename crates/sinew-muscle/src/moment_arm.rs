@@ -77,6 +77,18 @@ impl MomentArmPolynomial {
                 .rev()
                 .fold(0.0, |acc, (n, c)| acc * theta + c / (n as f64 + 1.0))
     }
+
+    /// `(∫_0^θ r dφ, r(θ))` \[m\] in one pass over the coefficients (both share the
+    /// powers of θ): the recurrences of [`Self::integral`] and [`Self::moment_arm`],
+    /// so both values are bitwise theirs.
+    pub fn integral_and_moment_arm(&self, theta: f64) -> (f64, f64) {
+        let (mut int, mut arm) = (0.0, 0.0);
+        for (n, c) in self.coefficients.iter().enumerate().rev() {
+            int = int * theta + c / (n as f64 + 1.0);
+            arm = arm * theta + c;
+        }
+        (theta * int, arm)
+    }
 }
 
 /// Musculotendon path length as a function of one joint angle, consistent with its
@@ -204,6 +216,21 @@ mod tests {
         let c = MusculotendonPath::new(0.3, MomentArmPolynomial::new(vec![0.02]).unwrap()).unwrap();
         assert!((c.length(1.5) - (0.3 - 0.03)).abs() < 1e-16);
         assert!((c.torque(1.0, 100.0) - 2.0).abs() < 1e-14);
+    }
+
+    /// The one-pass evaluation is the same arithmetic as the two separate ones, so it
+    /// agrees bitwise (including the empty polynomial, r ≡ 0).
+    #[test]
+    fn one_pass_matches_integral_and_moment_arm() {
+        for coeffs in [&BICEPS[..], &TRICEPS[..], &[][..]] {
+            let p = MomentArmPolynomial::from_pigeon(coeffs).unwrap();
+            for theta in [-0.3, 0.0, 0.7, 1.9, 2.4] {
+                assert_eq!(
+                    p.integral_and_moment_arm(theta),
+                    (p.integral(theta), p.moment_arm(theta))
+                );
+            }
+        }
     }
 
     #[test]

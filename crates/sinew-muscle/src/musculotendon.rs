@@ -173,6 +173,18 @@ impl ThelenMuscleSpec {
     }
 }
 
+/// Constant-thickness pennation geometry (see the module doc): `l_m = √(x² + h²)` \[m\]
+/// and `cos α = x/l_m` for projected length `x` and thickness `h` \[m\]. With `h = 0`
+/// this is `(|x|, x/|x|)` exactly.
+fn fiber_geometry(x: f64, h: f64) -> (f64, f64) {
+    let l_m = if h == 0.0 {
+        x.abs()
+    } else {
+        (x * x + h * h).sqrt()
+    };
+    (l_m, x / l_m)
+}
+
 impl Musculotendon {
     /// A validated Thelen 2003 musculotendon (tendon from [`Tendon::thelen`]).
     pub fn thelen2003(spec: &ThelenMuscleSpec) -> Result<Self, MuscleError> {
@@ -221,15 +233,19 @@ impl Musculotendon {
         Ok(())
     }
 
-    /// Fiber thickness `h = l_o sin α_o` \[m\], constant.
+    /// Fiber thickness `h = l_o sin α_o` \[m\], constant (exactly 0 for an unpennated
+    /// fiber, without evaluating the sine).
     pub fn thickness(&self) -> f64 {
-        self.optimal_fiber_length * self.pennation_at_optimal.sin()
+        if self.pennation_at_optimal == 0.0 {
+            0.0
+        } else {
+            self.optimal_fiber_length * self.pennation_at_optimal.sin()
+        }
     }
 
     /// Fiber length `l_m = √(x² + h²)` \[m\] and `cos α = x/l_m` for projected length `x` \[m\].
     pub fn fiber_geometry(&self, x: f64) -> (f64, f64) {
-        let l_m = x.hypot(self.thickness());
-        (l_m, x / l_m)
+        fiber_geometry(x, self.thickness())
     }
 
     /// Fiber forces `(F_act, F_pe, B_m l̇_m)` \[N\] at activation `a`, fiber length `l_m`
@@ -265,7 +281,8 @@ impl Musculotendon {
         if x <= 0.0 {
             return Err(MuscleError::FiberCollapsed { length: x });
         }
-        let (l_m, cos_a) = self.fiber_geometry(x);
+        let h = self.thickness();
+        let (l_m, cos_a) = fiber_geometry(x, h);
         let v_m = x * xd / l_m;
         let l_t = l_mt - x;
         let f_t = self.tendon.force(l_t);
@@ -278,7 +295,9 @@ impl Musculotendon {
             tendon_strain: self.tendon.strain(l_t),
             fiber_length: l_m,
             fiber_velocity: v_m,
-            pennation_angle: self.thickness().atan2(x),
+            // tan α = h/x with h ≥ 0, x > 0, so α = atan(h/x) ∈ [0, π/2) (exactly 0 for
+            // h = 0); the one-argument arctangent is cheaper than atan2.
+            pennation_angle: if h == 0.0 { 0.0 } else { (h / x).atan() },
             active_force: f_act,
             passive_force: f_pe,
             damping_force: f_d,
@@ -538,6 +557,32 @@ mod tests {
             "ΔE {} vs W {work}",
             e1 - e0
         );
+    }
+
+    /// The pennation geometry against its defining formulas evaluated with `hypot` and
+    /// `atan2`: `l_m = hypot(x, h)`, `α = atan2(h, x)`, to round-off (4e-16 relative,
+    /// two ulps), and exactly `l_m = x`, `α = 0` without pennation.
+    #[test]
+    fn pennation_geometry_matches_hypot_and_atan2() {
+        let m = trilong();
+        let h = 0.134 * 0.2094f64.sin();
+        for k in 1..=50 {
+            let x = 0.134 * 0.04 * k as f64;
+            let (l_m, cos_a) = m.fiber_geometry(x);
+            assert!((l_m / x.hypot(h) - 1.0).abs() < 4e-16, "x={x}");
+            assert!((cos_a / (x / x.hypot(h)) - 1.0).abs() < 4e-16, "x={x}");
+            let (_, out) = m.derivatives(0.0, [0.0, x, 0.0], x + 0.143).unwrap();
+            assert!(
+                (out.pennation_angle / h.atan2(x) - 1.0).abs() < 4e-16,
+                "x={x}"
+            );
+        }
+        let b = Musculotendon::thelen2003(
+            &ThelenMuscleSpec::arm26(624.3, 0.1157, 0.2723, 0.0).unwrap(),
+        )
+        .unwrap();
+        let (_, out) = b.derivatives(0.0, [0.0, 0.1, 0.0], 0.4).unwrap();
+        assert_eq!((out.fiber_length, out.pennation_angle), (0.1, 0.0));
     }
 
     #[test]

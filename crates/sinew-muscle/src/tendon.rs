@@ -107,17 +107,25 @@ impl Tendon {
     }
 
     /// Tendon force `F_t(l_t)` \[N\], eq. 1.2 integrated; 0 when slack, never negative.
+    ///
+    /// The toe test `Δ < Δ_c` is made as `e^{k_te Δ} - 1 < k_te F_tc/k_tl` (the same
+    /// inequality, `ln` being increasing) on the exponential the toe force needs anyway,
+    /// and skipped when `k_te Δ ≥ k_te F_tc/k_tl > ln(1 + k_te F_tc/k_tl)`, so the
+    /// logarithm in `Δ_c` is taken only above the toe.
     pub fn force(&self, l_t: f64) -> f64 {
         let d = l_t - self.slack_length;
         if d <= 0.0 {
             return 0.0;
         }
-        let dc = self.toe_stretch();
-        if d < dc {
-            (self.k_tl / self.k_te) * (self.k_te * d).exp_m1()
-        } else {
-            self.f_tc + self.linear_stiffness() * (d - dc)
+        let y = self.k_te * d;
+        let r = self.k_te * self.f_tc / self.k_tl;
+        if y < r {
+            let e = y.exp_m1();
+            if e < r {
+                return (self.k_tl / self.k_te) * e;
+            }
         }
+        self.f_tc + self.linear_stiffness() * (d - self.toe_stretch())
     }
 
     /// Tendon stiffness `dF_t/dl_t` \[N/m\] = `K_t(F_t)` of eq. 1.2 while taut; 0 when
