@@ -809,21 +809,31 @@ impl<'m> Dynamics<'m> {
                 // Centre of mass: V_c = V + Ω × ρ, ã_c = ã + α̃ × ρ + ω × (ω × ρ);
                 // f_r += V_c,r·m(g − ã_c) − Ω_r·(I α̃ + ω × I ω),
                 // M_rc += [V_c; Ω]_r · [m V_c; I Ω]_c.
-                let rho = fr.rot * body.com;
-                let acc = fr.point_remainder(&rho, &Vector3::zeros());
+                // A body whose frame origin is its centre of mass (ρ = 0) or whose
+                // central inertia is isotropic (I = i 1, R I Rᵀ = I, ω × I ω = 0)
+                // skips those terms.
+                let at_com = body.com == Vector3::zeros();
+                let rho = if at_com { Vector3::zeros() } else { fr.rot * body.com };
+                let acc = if at_com { fr.acc_rem } else { fr.acc_rem + fr.alpha_rem.cross(&rho) + fr.omega.cross(&fr.omega.cross(&rho)) };
                 let force = body.mass * (g - acc);
-                let inertia = fr.rot * body.inertia * fr.rot.transpose();
-                let torque = -(inertia * fr.alpha_rem + fr.omega.cross(&(inertia * fr.omega)));
+                let bi = &body.inertia;
+                let iso = (bi.m12 == 0.0 && bi.m13 == 0.0 && bi.m21 == 0.0 && bi.m23 == 0.0 && bi.m31 == 0.0 && bi.m32 == 0.0 && bi.m11 == bi.m22 && bi.m11 == bi.m33).then_some(bi.m11);
+                let inertia = if iso.is_some() { Matrix3::zeros() } else { fr.rot * body.inertia * fr.rot.transpose() };
+                let times_inertia = |w: &Vector3<f64>| iso.map_or_else(|| inertia * w, |i| i * w);
+                let torque = match iso {
+                    Some(i) => -(i * fr.alpha_rem),
+                    None => -(inertia * fr.alpha_rem + fr.omega.cross(&(inertia * fr.omega))),
+                };
                 ws.six_b.clear();
                 ws.six_c.clear();
                 for &c in deps {
                     let w = col(&fr.omega_partial, c);
-                    let v = col(&fr.vel_partial, c) + w.cross(&rho);
+                    let v = if at_com { col(&fr.vel_partial, c) } else { col(&fr.vel_partial, c) + w.cross(&rho) };
                     ws.forcing[c] += v.dot(&force);
                     ws.forcing[c] += w.dot(&torque);
                     if mass {
                         ws.six_b.push(six(&v, &w));
-                        ws.six_c.push(six(&(body.mass * v), &(inertia * w)));
+                        ws.six_c.push(six(&(body.mass * v), &times_inertia(&w)));
                     }
                 }
                 if mass {

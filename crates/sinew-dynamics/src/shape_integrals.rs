@@ -88,6 +88,10 @@ pub(crate) struct ShapeIntegrals {
     /// Own × own mass `∫ρ Φ_g·Φ_h = M_gh (D_k(g)·D_k(h))`, the nonzero entries
     /// with `g ≤ h` as `(g, h, value)` (indices in `q`).
     own_mass: Vec<(usize, usize, f64)>,
+    /// Per pair `k ≤ l` of `comps`: `J_kl = (D_k·D_l) 1 − ½ (D_k D_lᵀ + D_l D_kᵀ)`
+    /// (`k = l`: `|D_k|² 1 − D_k D_kᵀ`), so that `J = Σ_{k≤l} (E_kl + E_lk) J_kl`
+    /// (`E_kk` once) for `E = Σ E_kl D_k D_lᵀ`: `tr(E) 1 − E` by symmetric parts.
+    jbasis: Vec<(usize, usize, Matrix3<f64>)>,
 }
 
 /// The beam's particles as one deformed cloud, body frame: what its carrier's
@@ -170,8 +174,15 @@ impl ShapeIntegrals {
             coords.push(Coord { g: o + i, local: i, field: k, n1: n1[i], nx: nx[i], row: start..pairs.len() });
         }
         let fields: Vec<usize> = (0..3).filter(|&k| coords.iter().any(|c| c.field == k)).collect();
-        let comps = (0..3).filter(|&k| k == 0 || fields.contains(&k)).collect();
-        Some(ShapeIntegrals { dirs, gram, cross, mass, mx, mxx, coords, pairs, fields, comps, own_mass })
+        let comps: Vec<usize> = (0..3).filter(|&k| k == 0 || fields.contains(&k)).collect();
+        let mut jbasis = Vec::new();
+        for (i, &k) in comps.iter().enumerate() {
+            for &l in &comps[i..] {
+                let sym = 0.5 * (dirs[k] * dirs[l].transpose() + dirs[l] * dirs[k].transpose());
+                jbasis.push((k, l, Matrix3::identity() * gram[k][l] - sym));
+            }
+        }
+        Some(ShapeIntegrals { dirs, gram, cross, mass, mx, mxx, coords, pairs, fields, comps, own_mass, jbasis })
     }
 
     /// `m = ∫ρ` [kg].
@@ -266,21 +277,17 @@ impl ShapeIntegrals {
             e[0][l] += xc[l];
         }
         let on_d = |v: &[f64; 3]| comps.iter().fold(Vector3::zeros(), |t, &k| t + d[k] * v[k]);
-        // E_b = Σ e_kl D_k D_lᵀ symmetrized, N_b ω = Σ nm_kl D_k (D_l·ω), and their traces.
-        let (mut eb, mut tr_e, mut nw, mut tr_n) = (Matrix3::zeros(), 0.0, Vector3::zeros(), 0.0);
+        // J = tr(E) 1 − E by the symmetric parts of D_k D_lᵀ; N_b ω = Σ nm_kl D_k (D_l·ω) and tr N_b.
+        let j = self.jbasis.iter().fold(Matrix3::zeros(), |j, &(k, l, ref b)| j + b * if k == l { e[k][k] } else { e[k][l] + e[l][k] });
+        let (mut nw, mut tr_n) = (Vector3::zeros(), 0.0);
         for &k in comps {
-            let (mut row, mut nwk) = (Vector3::zeros(), 0.0);
+            let mut nwk = 0.0;
             for &l in comps {
-                row += d[l] * e[k][l];
-                tr_e += e[k][l] * self.gram[k][l];
                 nwk += nm[k][l] * dw[l];
                 tr_n += nm[k][l] * self.gram[k][l];
             }
-            eb += d[k] * row.transpose();
             nw += d[k] * nwk;
         }
-        let eb = 0.5 * (eb + eb.transpose());
-        let j = Matrix3::identity() * tr_e - eb;
         let sb = on_d(&s);
         let force = self.mass * a - alpha.cross(&sb) - omega.cross(&omega.cross(&sb)) - 2.0 * omega.cross(&on_d(&w1));
         let moment = sb.cross(a) - j * alpha - omega.cross(&(j * omega)) - 2.0 * (omega * tr_n - nw);
