@@ -160,7 +160,7 @@ impl Dynamics<'_> {
                         s[which] += h;
                     }
                     let hr = if which == 3 { l - l_mt } else { s[which] - state[which] };
-                    mu.mtu.derivatives(exc, s, l).ok().map(|(r, out)| (hr, out.tendon_force, r))
+                    mu.mtu.derivatives_with(&self.muscle_consts[i], exc, s, l).ok().map(|(r, out)| (hr, out.tendon_force, r))
                 };
                 let base = (0.0, ft, rates);
                 let (lo, hi) = match (eval(-h), eval(h)) {

@@ -378,6 +378,9 @@ pub struct Dynamics<'m> {
     anchor_deps: Vec<Vec<usize>>,
     /// Per muscle: the anchors of its path points (empty for polynomial paths).
     muscle_anchors: Vec<Vec<usize>>,
+    /// Per muscle: its derived constants ([`sinew_muscle::Musculotendon::constants`];
+    /// the model is borrowed immutably, so they cannot go stale).
+    muscle_consts: Vec<sinew_muscle::MuscleConstants>,
     /// Contact shapes and environment, if any.
     contact: Option<contact::ContactSet>,
     /// Stage 4 sums every beam particle by particle, also on links with
@@ -481,7 +484,8 @@ impl<'m> Dynamics<'m> {
             jac_y: Vec::new(),
             jac_f: Vec::new(),
         };
-        Dynamics { model, kc: KinConsts::new(model), beams, deps, anchors, anchor_deps, muscle_anchors, contact: None, point_assembly: false, ws }
+        let muscle_consts = model.muscles.iter().map(|mu| mu.mtu.constants()).collect();
+        Dynamics { model, kc: KinConsts::new(model), beams, deps, anchors, anchor_deps, muscle_anchors, muscle_consts, contact: None, point_assembly: false, ws }
     }
 
     /// Stage 4 by Gauss points on every flexible link (`true`), or, the
@@ -727,7 +731,7 @@ impl<'m> Dynamics<'m> {
             let l_mt = if geometric { self.path_length(i, q) } else { polynomial_length_and_arms(m, i, q, &mut arms) };
             let exc = inputs.excitations.get(i).copied().unwrap_or(0.0);
             let state = [ms[3 * i], ms[3 * i + 1], ms[3 * i + 2]];
-            let ft = match mu.mtu.derivatives(exc, state, l_mt) {
+            let ft = match mu.mtu.derivatives_with(&self.muscle_consts[i], exc, state, l_mt) {
                 Ok((rates, out)) => {
                     self.ws.muscle_length[i] = l_mt;
                     self.ws.muscle_rates[i] = rates;

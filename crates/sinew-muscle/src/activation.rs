@@ -66,6 +66,13 @@ impl Activation {
         (u - (beta + (1.0 - beta) * u) * a) / self.tau_act
     }
 
+    /// [`Activation::derivative`] given `beta` = [`Activation::beta`] (bitwise the same value).
+    #[inline]
+    pub fn derivative_with_beta(&self, u: f64, a: f64, beta: f64) -> f64 {
+        let u = u.clamp(0.0, 1.0);
+        (u - (beta + (1.0 - beta) * u) * a) / self.tau_act
+    }
+
     /// Steady state of eq. 1.1 for constant `u` (clamped to `[0, 1]`):
     /// `a_ss = u / (β + (1 - β) u)` \[-\]. Not equal to `u` for `0 < u < 1`.
     pub fn steady_state(&self, u: f64) -> f64 {

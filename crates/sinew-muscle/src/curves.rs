@@ -141,6 +141,32 @@ impl PassiveForceLength {
         }
     }
 
+    /// The normalization [`PassiveForceLength::eval_normalized`] divides by:
+    /// `exp(k_pe) - 1` (Thelen), 1 (spline, unused).
+    pub fn normalization(&self) -> f64 {
+        match self {
+            Self::Thelen(p) => p.k_pe.exp_m1(),
+            Self::Spline(_) => 1.0,
+        }
+    }
+
+    /// [`PassiveForceLength::eval`] given `norm` = [`PassiveForceLength::normalization`]
+    /// (bitwise the same value), so that the constant `exp(k_pe) - 1` of Thelen's
+    /// `f_pe = (exp(k_pe (l~ - 1)/e0) - 1)/(exp(k_pe) - 1)` is taken once per model.
+    #[inline]
+    pub fn eval_normalized(&self, l: f64, norm: f64) -> f64 {
+        match self {
+            Self::Thelen(p) => {
+                if l > 1.0 {
+                    (p.k_pe * (l - 1.0) / p.e0).exp_m1() / norm
+                } else {
+                    0.0
+                }
+            }
+            Self::Spline(s) => s.eval(l),
+        }
+    }
+
     /// Normalized elastic energy `E(l~) = ∫_1^{l~} f_pe(s) ds` \[-\]; the passive fiber
     /// energy is `U_pe = F_o l_o E(l_m/l_o)` \[J\], so that `dU_pe/dl_m = F_pe`.
     ///

@@ -29,9 +29,10 @@ pub use curves::{
 pub use error::MuscleError;
 pub use moment_arm::{MomentArmPolynomial, MusculotendonPath};
 pub use musculotendon::{
-    DEFAULT_SPECIFIC_TENSION, MUSCLE_DENSITY, MuscleOutputs, Musculotendon, ThelenMuscleSpec,
+    DEFAULT_SPECIFIC_TENSION, MUSCLE_DENSITY, MuscleConstants, MuscleOutputs, Musculotendon,
+    ThelenMuscleSpec,
     mass_from_pcsa,
 };
 pub use passive::PassiveJointMoment;
 pub use spline::{NaturalCubicSpline, SplinePoints};
-pub use tendon::Tendon;
+pub use tendon::{Tendon, TendonConstants};

@@ -28,7 +28,7 @@ use crate::curves::{
     ThelenForceVelocity, ThelenPassiveForceLength,
 };
 use crate::error::{MuscleError, finite, non_negative, positive};
-use crate::tendon::Tendon;
+use crate::tendon::{Tendon, TendonConstants};
 
 /// Density of mammalian skeletal muscle \[kg/m³\] (Méndez & Keys 1960, 1.0597 g/cm³;
 /// Ward & Lieber 2005 report 1.112 g/cm³ for fixed tissue).
@@ -108,6 +108,22 @@ pub struct MuscleOutputs {
     pub damping_force: f64,
     /// Fiber force projected on the tendon line, `(F_act + F_pe + B_m l̇_m) cos α` \[N\].
     pub fiber_force_along_tendon: f64,
+}
+
+/// Constants of one [`Musculotendon`] derived from its parameters, for
+/// [`Musculotendon::derivatives_with`] ([`Musculotendon::constants`]): the fiber
+/// thickness `h = l_o sin α_o`, the velocity scale `v_max l_o`, the passive curve's
+/// normalization `exp(k_pe) - 1`, the activation's `β = τ_act/τ_deact` and the
+/// tendon's constants. They belong to the parameters they were derived from: whoever
+/// changes a parameter makes new ones (a simulation derives them once per model,
+/// which it borrows immutably).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MuscleConstants {
+    thickness: f64,
+    velocity_scale: f64,
+    passive_norm: f64,
+    beta: f64,
+    tendon: TendonConstants,
 }
 
 /// Named inputs for [`Musculotendon::thelen2003`]: a Thelen 2003 muscle as OpenSim
@@ -248,6 +264,17 @@ impl Musculotendon {
         fiber_geometry(x, self.thickness())
     }
 
+    /// The derived constants of these parameters, for [`Musculotendon::derivatives_with`].
+    pub fn constants(&self) -> MuscleConstants {
+        MuscleConstants {
+            thickness: self.thickness(),
+            velocity_scale: self.max_contraction_velocity * self.optimal_fiber_length,
+            passive_norm: self.passive_fl.normalization(),
+            beta: self.activation.beta(),
+            tendon: self.tendon.constants(),
+        }
+    }
+
     /// Fiber forces `(F_act, F_pe, B_m l̇_m)` \[N\] at activation `a`, fiber length `l_m`
     /// and fiber velocity `v_m` \[m/s\].
     fn fiber_forces(&self, a: f64, l_m: f64, v_m: f64) -> (f64, f64, f64) {
@@ -272,6 +299,20 @@ impl Musculotendon {
         state: [f64; 3],
         l_mt: f64,
     ) -> Result<([f64; 3], MuscleOutputs), MuscleError> {
+        self.derivatives_with(&self.constants(), u, state, l_mt)
+    }
+
+    /// [`Musculotendon::derivatives`] with the derived constants `c` of these parameters
+    /// ([`Musculotendon::constants`], made once): bitwise the same result, without
+    /// recomputing `exp(k_pe) - 1`, `sin α_o`, the tendon's toe constants (a logarithm)
+    /// and the rest on every call.
+    pub fn derivatives_with(
+        &self,
+        c: &MuscleConstants,
+        u: f64,
+        state: [f64; 3],
+        l_mt: f64,
+    ) -> Result<([f64; 3], MuscleOutputs), MuscleError> {
         finite("excitation", u)?;
         let [a, x, xd] = state;
         finite("state.activation", a)?;
@@ -281,12 +322,17 @@ impl Musculotendon {
         if x <= 0.0 {
             return Err(MuscleError::FiberCollapsed { length: x });
         }
-        let h = self.thickness();
+        let h = c.thickness;
         let (l_m, cos_a) = fiber_geometry(x, h);
         let v_m = x * xd / l_m;
         let l_t = l_mt - x;
-        let f_t = self.tendon.force(l_t);
-        let (f_act, f_pe, f_d) = self.fiber_forces(a, l_m, v_m);
+        let f_t = self.tendon.force_with(&c.tendon, l_t);
+        // As `fiber_forces`, with the constants.
+        let l = l_m / self.optimal_fiber_length;
+        let v = v_m / c.velocity_scale;
+        let f_act = a * self.max_isometric_force * self.active_fl.eval(l) * self.fv.eval(v);
+        let f_pe = self.max_isometric_force * self.passive_fl.eval_normalized(l, c.passive_norm);
+        let f_d = self.damping * v_m;
         let along = (f_act + f_pe + f_d) * cos_a;
         let xdd = (f_t - along) / self.mass;
         let out = MuscleOutputs {
@@ -303,7 +349,10 @@ impl Musculotendon {
             damping_force: f_d,
             fiber_force_along_tendon: along,
         };
-        Ok(([self.activation.derivative(u, a), xd, xdd], out))
+        Ok((
+            [self.activation.derivative_with_beta(u, a, c.beta), xd, xdd],
+            out,
+        ))
     }
 
     /// Static equilibrium state `[a, x, 0]` at activation `activation` ∈ \[0, 1\] and
@@ -583,6 +632,44 @@ mod tests {
         .unwrap();
         let (_, out) = b.derivatives(0.0, [0.0, 0.1, 0.0], 0.4).unwrap();
         assert_eq!((out.fiber_length, out.pennation_angle), (0.1, 0.0));
+    }
+
+    /// `derivatives_with` (constants made once) against the per-call formulas written
+    /// with the public pieces (`Tendon::force`, the curves' `eval`, `Activation::derivative`):
+    /// bitwise equal, pennated or not, tendon slack, in the toe and linear, fiber short of
+    /// and past `l_o`, shortening and lengthening.
+    #[test]
+    fn constants_give_bitwise_the_per_call_values() {
+        let b = Musculotendon::thelen2003(
+            &ThelenMuscleSpec::arm26(624.3, 0.1157, 0.2723, 0.0).unwrap(),
+        )
+        .unwrap();
+        for m in [trilong(), b] {
+            let c = m.constants();
+            for (k, &l_mt) in [0.25, 0.29, 0.30, 0.31, 0.33, 0.36, 0.45].iter().enumerate() {
+                for &x in &[0.06, 0.1, 0.13, 0.16, 0.2] {
+                    for &xd in &[-2.0, -0.3, 0.0, 0.4, 3.0] {
+                        let (u, a) = (0.1 * k as f64, 0.7 - 0.05 * k as f64);
+                        let (r, out) = m.derivatives_with(&c, u, [a, x, xd], l_mt).unwrap();
+                        assert_eq!((r, out), m.derivatives(u, [a, x, xd], l_mt).unwrap());
+                        let (l_m, cos_a) = m.fiber_geometry(x);
+                        let v_m = x * xd / l_m;
+                        let f_t = m.tendon.force(l_mt - x);
+                        let l = l_m / m.optimal_fiber_length;
+                        let v = v_m / (m.max_contraction_velocity * m.optimal_fiber_length);
+                        let f_act = a * m.max_isometric_force * m.active_fl.eval(l) * m.fv.eval(v);
+                        let f_pe = m.max_isometric_force * m.passive_fl.eval(l);
+                        let along = (f_act + f_pe + m.damping * v_m) * cos_a;
+                        assert_eq!(out.tendon_force.to_bits(), f_t.to_bits());
+                        assert_eq!(out.active_force.to_bits(), f_act.to_bits());
+                        assert_eq!(out.passive_force.to_bits(), f_pe.to_bits());
+                        assert_eq!(out.fiber_force_along_tendon.to_bits(), along.to_bits());
+                        assert_eq!(r[0].to_bits(), m.activation.derivative(u, a).to_bits());
+                        assert_eq!(r[2].to_bits(), ((f_t - along) / m.mass).to_bits());
+                    }
+                }
+            }
+        }
     }
 
     #[test]

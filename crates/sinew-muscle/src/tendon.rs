@@ -29,6 +29,17 @@ pub struct Tendon {
     pub f_tc: f64,
 }
 
+/// Constants of a [`Tendon`] derived from its parameters ([`Tendon::constants`]),
+/// for [`Tendon::force_with`]: `k_te F_tc/k_tl`, `k_tl/k_te`, `k_s = k_te F_tc + k_tl`
+/// and `Δ_c = ln(1 + k_te F_tc/k_tl)/k_te` (eq. 1.2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TendonConstants {
+    toe_ratio: f64,
+    toe_scale: f64,
+    linear_stiffness: f64,
+    toe_stretch: f64,
+}
+
 /// Thelen 2003 toe shape factor `k_toe` \[-\].
 const THELEN_K_TOE: f64 = 3.0;
 /// Thelen 2003 normalized force at the end of the toe region \[-\].
@@ -126,6 +137,34 @@ impl Tendon {
             }
         }
         self.f_tc + self.linear_stiffness() * (d - self.toe_stretch())
+    }
+
+    /// The constants [`Tendon::force_with`] needs, derived once from the parameters.
+    pub fn constants(&self) -> TendonConstants {
+        TendonConstants {
+            toe_ratio: self.k_te * self.f_tc / self.k_tl,
+            toe_scale: self.k_tl / self.k_te,
+            linear_stiffness: self.linear_stiffness(),
+            toe_stretch: self.toe_stretch(),
+        }
+    }
+
+    /// [`Tendon::force`] with its derived constants `c` from [`Tendon::constants`]
+    /// (bitwise the same value: the same operations on the same numbers).
+    #[inline]
+    pub fn force_with(&self, c: &TendonConstants, l_t: f64) -> f64 {
+        let d = l_t - self.slack_length;
+        if d <= 0.0 {
+            return 0.0;
+        }
+        let y = self.k_te * d;
+        if y < c.toe_ratio {
+            let e = y.exp_m1();
+            if e < c.toe_ratio {
+                return c.toe_scale * e;
+            }
+        }
+        self.f_tc + c.linear_stiffness * (d - c.toe_stretch)
     }
 
     /// Tendon stiffness `dF_t/dl_t` \[N/m\] = `K_t(F_t)` of eq. 1.2 while taut; 0 when
