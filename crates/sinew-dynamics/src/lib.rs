@@ -381,6 +381,9 @@ pub struct Dynamics<'m> {
     /// Per muscle: its derived constants ([`sinew_muscle::Musculotendon::constants`];
     /// the model is borrowed immutably, so they cannot go stale).
     muscle_consts: Vec<sinew_muscle::MuscleConstants>,
+    /// Per body: `Some(i)` if its central inertia is isotropic, `I = i 1` (then
+    /// `R I Rᵀ = I` and `ω × I ω = 0` in stage 4).
+    isotropic_inertia: Vec<Option<f64>>,
     /// Contact shapes and environment, if any.
     contact: Option<contact::ContactSet>,
     /// Stage 4 sums every beam particle by particle, also on links with
@@ -485,7 +488,15 @@ impl<'m> Dynamics<'m> {
             jac_f: Vec::new(),
         };
         let muscle_consts = model.muscles.iter().map(|mu| mu.mtu.constants()).collect();
-        Dynamics { model, kc: KinConsts::new(model), beams, deps, anchors, anchor_deps, muscle_anchors, muscle_consts, contact: None, point_assembly: false, ws }
+        let isotropic_inertia = model
+            .bodies
+            .iter()
+            .map(|b| {
+                let i = &b.inertia;
+                (i.m12 == 0.0 && i.m13 == 0.0 && i.m21 == 0.0 && i.m23 == 0.0 && i.m31 == 0.0 && i.m32 == 0.0 && i.m11 == i.m22 && i.m11 == i.m33).then_some(i.m11)
+            })
+            .collect();
+        Dynamics { model, kc: KinConsts::new(model), beams, deps, anchors, anchor_deps, muscle_anchors, muscle_consts, isotropic_inertia, contact: None, point_assembly: false, ws }
     }
 
     /// Stage 4 by Gauss points on every flexible link (`true`), or, the
@@ -820,8 +831,7 @@ impl<'m> Dynamics<'m> {
                 let rho = if at_com { Vector3::zeros() } else { fr.rot * body.com };
                 let acc = if at_com { fr.acc_rem } else { fr.acc_rem + fr.alpha_rem.cross(&rho) + fr.omega.cross(&fr.omega.cross(&rho)) };
                 let force = body.mass * (g - acc);
-                let bi = &body.inertia;
-                let iso = (bi.m12 == 0.0 && bi.m13 == 0.0 && bi.m21 == 0.0 && bi.m23 == 0.0 && bi.m31 == 0.0 && bi.m32 == 0.0 && bi.m11 == bi.m22 && bi.m11 == bi.m33).then_some(bi.m11);
+                let iso = self.isotropic_inertia[k];
                 let inertia = if iso.is_some() { Matrix3::zeros() } else { fr.rot * body.inertia * fr.rot.transpose() };
                 let times_inertia = |w: &Vector3<f64>| iso.map_or_else(|| inertia * w, |i| i * w);
                 let torque = match iso {

@@ -61,9 +61,7 @@ impl Activation {
     /// `a` leave `[0, 1]`). A NaN `u` propagates as NaN; [`crate::Musculotendon::derivatives`]
     /// rejects non-finite inputs before calling this.
     pub fn derivative(&self, u: f64, a: f64) -> f64 {
-        let u = u.clamp(0.0, 1.0);
-        let beta = self.beta();
-        (u - (beta + (1.0 - beta) * u) * a) / self.tau_act
+        self.derivative_with_beta(u, a, self.beta())
     }
 
     /// [`Activation::derivative`] given `beta` = [`Activation::beta`] (bitwise the same value).

@@ -129,16 +129,7 @@ impl PassiveForceLength {
 
     /// `f_pe(l~)` \[-\].
     pub fn eval(&self, l: f64) -> f64 {
-        match self {
-            Self::Thelen(p) => {
-                if l > 1.0 {
-                    (p.k_pe * (l - 1.0) / p.e0).exp_m1() / p.k_pe.exp_m1()
-                } else {
-                    0.0
-                }
-            }
-            Self::Spline(s) => s.eval(l),
-        }
+        self.eval_normalized(l, self.normalization())
     }
 
     /// The normalization [`PassiveForceLength::eval_normalized`] divides by:

@@ -117,26 +117,10 @@ impl Tendon {
         (self.k_te * self.f_tc / self.k_tl).ln_1p() / self.k_te
     }
 
-    /// Tendon force `F_t(l_t)` \[N\], eq. 1.2 integrated; 0 when slack, never negative.
-    ///
-    /// The toe test `Δ < Δ_c` is made as `e^{k_te Δ} - 1 < k_te F_tc/k_tl` (the same
-    /// inequality, `ln` being increasing) on the exponential the toe force needs anyway,
-    /// and skipped when `k_te Δ ≥ k_te F_tc/k_tl > ln(1 + k_te F_tc/k_tl)`, so the
-    /// logarithm in `Δ_c` is taken only above the toe.
+    /// Tendon force `F_t(l_t)` \[N\], eq. 1.2 integrated; 0 when slack, never negative
+    /// ([`Tendon::force_with`] with fresh constants).
     pub fn force(&self, l_t: f64) -> f64 {
-        let d = l_t - self.slack_length;
-        if d <= 0.0 {
-            return 0.0;
-        }
-        let y = self.k_te * d;
-        let r = self.k_te * self.f_tc / self.k_tl;
-        if y < r {
-            let e = y.exp_m1();
-            if e < r {
-                return (self.k_tl / self.k_te) * e;
-            }
-        }
-        self.f_tc + self.linear_stiffness() * (d - self.toe_stretch())
+        self.force_with(&self.constants(), l_t)
     }
 
     /// The constants [`Tendon::force_with`] needs, derived once from the parameters.
@@ -149,8 +133,10 @@ impl Tendon {
         }
     }
 
-    /// [`Tendon::force`] with its derived constants `c` from [`Tendon::constants`]
-    /// (bitwise the same value: the same operations on the same numbers).
+    /// [`Tendon::force`] with its derived constants `c` from [`Tendon::constants`].
+    ///
+    /// The toe test `Δ < Δ_c` is made as `e^{k_te Δ} - 1 < k_te F_tc/k_tl` (the same
+    /// inequality, `ln` being increasing) on the exponential the toe force needs anyway.
     #[inline]
     pub fn force_with(&self, c: &TendonConstants, l_t: f64) -> f64 {
         let d = l_t - self.slack_length;
