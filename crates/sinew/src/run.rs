@@ -114,9 +114,10 @@ pub struct Summary {
     pub peak_strain: Vec<LinkPeak>,
     /// Peak tendon strain per muscle (over output samples).
     pub peak_tendon_strain: Vec<TendonPeak>,
-    /// Contact episodes (runs with an environment only; also in `contacts.csv`).
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    pub contacts: Vec<crate::events::ContactEvent>,
+    /// Contact episodes, the rows of `contacts.csv`: `Some` (possibly empty) exactly when the
+    /// scenario has an environment, so a live recorder knows to write `contacts.csv` too.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contacts: Option<Vec<crate::events::ContactEvent>>,
     /// Integrator settings and statistics.
     pub integrator: IntegratorReport,
     /// Wall-clock time of the integration (output writing included) [s].
@@ -619,7 +620,7 @@ pub fn run_with_sink(
         final_state: names.iter().cloned().zip(last_y.iter().copied()).collect(),
         peak_strain: data.link_peaks.clone(),
         peak_tendon_strain: data.tendon_peaks.clone(),
-        contacts: contact_events.clone(),
+        contacts: (!scenario.environment.is_empty()).then(|| contact_events.clone()),
         integrator: IntegratorReport {
             jacobian: settings.jacobian.as_str().to_string(),
             method: method.name().to_string(),

@@ -210,6 +210,41 @@ fn recorder_writes_the_same_files_as_the_runner() {
     assert_same_files(&dir.path().join("run"), &dir.path().join("rec"));
 }
 
+/// With an environment, the recorder also rebuilds `contacts.csv` (from the summary's
+/// `contacts` list), byte for byte. The hanging forearm's collision cylinder starts 0.4 mm
+/// into a block below it and the biceps lifts it off: one episode. A block nothing touches
+/// still gives the runner's header-only `contacts.csv` and `"contacts": []`.
+#[test]
+fn recorder_rebuilds_contacts_csv() {
+    let dir = TempDir::new().unwrap();
+    let block = |z: &str| {
+        format!(
+            "environment:\n  - name: block\n    shape: {{ type: box, half_extents: [0.1, 0.1, 0.05] }}\n    position: [0.0, 0.0, {z}]\nintegrator:\n"
+        )
+    };
+    for (name, z, episodes) in [("touch", "-0.610", true), ("apart", "-0.9", false)] {
+        let sc = scenario(dir.path(), name, &[("integrator:\n", &block(z))]);
+        let run_id = id(&format!("contacts-{name}"));
+        let (run_out, rec_out) = (format!("run-{name}"), format!("rec-{name}"));
+        let mut rec = Proc::spawn(RECORD, [run_id.as_str(), "--out", &rec_out, "--no-plots"], dir.path(), &format!("rec-{name}"));
+        let mut run = Proc::spawn(
+            SINEW,
+            ["run", sc.to_str().unwrap(), "--out", &run_out, "--quiet", "--no-plots", "--run-id", &run_id, "--wait-for-consumers", "1"],
+            dir.path(),
+            &format!("run-{name}"),
+        );
+        assert!(run.wait(LONG).success(), "runner failed\n{}", run.describe());
+        assert!(rec.wait(LONG).success(), "recorder failed\n{}", rec.describe());
+        let (a, b) = (dir.path().join(&run_out), dir.path().join(&rec_out));
+        assert_same_files(&a, &b);
+        let csv = std::fs::read_to_string(a.join("contacts.csv")).expect("the runner wrote contacts.csv");
+        assert_eq!(csv.lines().count() > 1, episodes, "{name}: contacts.csv\n{csv}");
+        let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(a.join("summary.json")).unwrap()).unwrap();
+        let list = summary["contacts"].as_array().expect("summary.json lists contacts for a run with an environment");
+        assert_eq!(list.len(), csv.lines().count() - 1, "{name}: one summary entry per contacts.csv row");
+    }
+}
+
 /// The library: a client (this process) lists the run, reads its
 /// self-description, reads samples by channel name, sees every sample in
 /// order and the final status with the runner's summary.

@@ -1,6 +1,7 @@
 //! `sinew-record`: subscribe to a running `sinew run` and write what it
 //! receives to the same files `sinew run --out` writes (`timeseries.csv`,
-//! `strain_profiles.csv`, `summary.json`, the PNGs), byte for byte when every
+//! `strain_profiles.csv`, `summary.json`, `contacts.csv` for a run with an environment,
+//! the PNGs), byte for byte when every
 //! output sample is published and received (`docs/live.md`).
 //!
 //! Exit status: 0 when the run finished and every sample arrived; 2 when
@@ -12,7 +13,9 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Duration;
 
+use anyhow::Context;
 use clap::Parser;
+use sinew::events::{write_csv, ContactEvent};
 use sinew::files::FileSink;
 use sinew::sample::RunData;
 use sinew_live::{Event, Outcome, Run};
@@ -82,6 +85,15 @@ fn record(cli: Cli) -> anyhow::Result<ExitCode> {
     match outcome {
         Outcome::Finished { status, summary_json, .. } => {
             std::fs::write(cli.out.join("summary.json"), summary_json.as_bytes())?;
+            // The runner writes `contacts.csv` exactly when its summary lists contact episodes
+            // (a run with an environment, even one nothing touched): rebuild it from that list.
+            let summary: serde_json::Value =
+                serde_json::from_str(&summary_json).context("the run's summary is not valid JSON")?;
+            if let Some(list) = summary.get("contacts") {
+                let events: Vec<ContactEvent> =
+                    serde_json::from_value(list.clone()).context("the run's summary: field `contacts`")?;
+                write_csv(&cli.out.join("contacts.csv"), &events)?;
+            }
             if !cli.no_plots {
                 sinew::figures::write_figures(&cli.out, &data)?;
             }
