@@ -132,6 +132,113 @@ pub fn static_flex(model: &Model, y0: &[f64], inputs: Inputs<'_>) -> Result<Vec<
     Err(LinearizeError::NoStaticSolution { iterations: MAX_ITER, residual: worst, tolerance: 1.0 })
 }
 
+/// The quasi-static deflection of every flexible link with the joints free: the flex
+/// coordinates at which the flex accelerations vanish, `u̇_flex(q, u) = 0`, at the joint
+/// coordinates and speeds of `y0` (flex speeds set to 0) and the given inputs (drives
+/// included: a driven joint moves with its prescribed acceleration).
+///
+/// Where the joints are not in equilibrium (a free elbow whose muscles do not balance the
+/// load, a limb released from rest) the joints accelerate at t = 0, and the bones' inertial
+/// (d'Alembert) loads from that acceleration bend them too. The held-joint deflection of
+/// [`static_flex`] ignores those loads, so a run started from it begins with the bones out
+/// of balance and rings in its high joint–bending modes; from this state those modes start
+/// at rest, and the bones follow the motion from the first step. With the joints in
+/// equilibrium (and `u = 0`) it is [`static_flex`]'s state.
+///
+/// Solved by Newton's method on the flex accelerations (chord iterations, the Jacobian
+/// `∂u̇_flex/∂q_flex` by forward differences of [`Dynamics::derivatives`], refreshed every
+/// 4 iterations), each muscle's fiber re-equilibrated at the deflected path length, until
+/// every update is below `1e-10` of its coordinate's [`crate::characteristic_scales`]
+/// value. Returns `y0` with the flex coordinates and muscle states replaced, flex speeds 0.
+pub fn quasi_static_flex(model: &Model, y0: &[f64], inputs: Inputs<'_>) -> Result<Vec<f64>, LinearizeError> {
+    let n = model.n_coords;
+    let nj = model.n_joint_coords;
+    if y0.len() != model.n_states() {
+        return Err(LinearizeError::StateLength { expected: model.n_states(), found: y0.len() });
+    }
+    if n == nj {
+        return Ok(y0.to_vec());
+    }
+    let nf = n - nj;
+    let activations: Vec<f64> = (0..model.muscles.len()).map(|i| y0[2 * n + 3 * i]).collect();
+    let mut u = y0[n..2 * n].to_vec();
+    u[nj..].iter_mut().for_each(|v| *v = 0.0);
+    let scales = crate::characteristic_scales(model);
+    let mut dynamics = Dynamics::new(model);
+    let mut dydt = vec![0.0; model.n_states()];
+    let mut flex_acc = |q: &[f64], dynamics: &mut Dynamics<'_>| -> Result<(Vec<f64>, DVector<f64>), LinearizeError> {
+        let y = crate::initial_state(model, q, &u, &activations)?;
+        dynamics.derivatives(&y, inputs, &mut dydt)?;
+        Ok((y, DVector::from_column_slice(&dydt[n + nj..2 * n])))
+    };
+    // Residuals are weighed by each flex coordinate's acceleration scale (its
+    // characteristic deflection times its frequency squared).
+    let weight: Vec<f64> = (nj..n).map(|c| scales[c] / (scales[n + c] * scales[n + c])).collect();
+    let norm = |r: &DVector<f64>| r.iter().zip(&weight).map(|(r, w)| (r * w).abs()).fold(0.0, f64::max);
+    let dim = model.n_states();
+    let mut scratch = vec![0.0; dim];
+    // ∂u̇_flex/∂q_flex by forward differences of the flex accelerations (the model's stiff
+    // Jacobian is no substitute here: it leaves out the fibers' series compliance and the
+    // geometric stiffness, and chord iterations on it stall).
+    let mut jacobian = |q: &[f64], r: &DVector<f64>, dynamics: &mut Dynamics<'_>| -> Result<DMatrix<f64>, LinearizeError> {
+        let mut j = DMatrix::zeros(nf, nf);
+        let mut qp = q.to_vec();
+        for a in 0..nf {
+            let c = nj + a;
+            qp[c] = q[c] + 1e-7 * scales[c];
+            let h = qp[c] - q[c];
+            let y = crate::initial_state(model, &qp, &u, &activations)?;
+            dynamics.derivatives(&y, inputs, &mut scratch)?;
+            for k in 0..nf {
+                j[(k, a)] = (scratch[n + nj + k] - r[k]) / h;
+            }
+            qp[c] = q[c];
+        }
+        Ok(j)
+    };
+    let mut q = y0[..n].to_vec();
+    const MAX_ITER: usize = 100;
+    let mut worst = f64::INFINITY;
+    let (_, mut r) = flex_acc(&q, &mut dynamics)?;
+    let mut lu = None;
+    for it in 0..MAX_ITER {
+        let lu_now = match lu.take() {
+            Some(lu) => lu,
+            None => jacobian(&q, &r, &mut dynamics)?.lu(),
+        };
+        let Some(dq) = lu_now.solve(&r) else {
+            return Err(LinearizeError::NoStaticSolution { iterations: it + 1, residual: norm(&r), tolerance: 1e-10 });
+        };
+        // Chord step, halved until the weighted residual does not grow.
+        let r0 = norm(&r);
+        let mut step = 1.0;
+        let (qn, rn) = loop {
+            let mut qn = q.clone();
+            for a in 0..nf {
+                qn[nj + a] -= step * dq[a];
+            }
+            let (_, rn) = flex_acc(&qn, &mut dynamics)?;
+            if norm(&rn) <= r0 || step < 1e-3 {
+                break (qn, rn);
+            }
+            step *= 0.5;
+        };
+        worst = (0..nf).map(|a| (step * dq[a]).abs() / scales[nj + a]).fold(0.0, f64::max);
+        // Keep the factorisation while it contracts the residual at least 2×.
+        if step == 1.0 && norm(&rn) <= 0.5 * r0 {
+            lu = Some(lu_now);
+        }
+        q = qn;
+        r = rn;
+        if worst <= 1e-10 {
+            let mut out = crate::initial_state(model, &q, &u, &activations)?;
+            out[n..2 * n].copy_from_slice(&u);
+            return Ok(out);
+        }
+    }
+    Err(LinearizeError::NoStaticSolution { iterations: MAX_ITER, residual: worst, tolerance: 1e-10 })
+}
+
 /// The linearized equations `M δq̈ + C δq̇ + K δq = r` in the free coordinates.
 #[derive(Debug, Clone)]
 pub struct Linearization {

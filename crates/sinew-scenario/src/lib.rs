@@ -146,6 +146,13 @@ pub enum FlexInit {
     /// joints held at their initial coordinates
     /// (`sinew_dynamics::linearize::static_flex`).
     Static,
+    /// At the quasi-static deflection with the joints free: the flex
+    /// accelerations vanish at t = 0, so the bones carry the inertial loads
+    /// of the joints' initial accelerations as well as the loads of `static`
+    /// and no bone vibration is excited by the start
+    /// (`sinew_dynamics::linearize::quasi_static_flex`). Flex speeds 0.
+    #[serde(rename = "quasi_static")]
+    QuasiStatic,
 }
 
 /// The integration method, by the name used in scenario files.

@@ -393,6 +393,14 @@ fn bind(path: &Path, scenario: &Scenario, model: &Model) -> anyhow::Result<(Driv
         y0 = sinew_dynamics::linearize::static_flex(model, &y0, inputs)
             .with_context(|| format!("{}{line}: initial_state.flex: static", path.display()))?;
     }
+    if scenario.initial_state.flex == sinew_scenario::FlexInit::QuasiStatic {
+        let line = scenario.locate("initial_state.flex").map(|l| format!(":{l}")).unwrap_or_default();
+        let mut prescribed = Vec::new();
+        drive.prescribed_at(0.0, &mut prescribed);
+        let inputs = Inputs { excitations: &exc0, joint_torques: &drive.joint_torques, prescribed: &prescribed };
+        y0 = sinew_dynamics::linearize::quasi_static_flex(model, &y0, inputs)
+            .with_context(|| format!("{}{line}: initial_state.flex: quasi_static", path.display()))?;
+    }
     Ok((drive, y0))
 }
 
