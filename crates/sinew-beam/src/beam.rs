@@ -38,21 +38,25 @@ pub struct ShapeRow {
 
 impl ShapeRow {
     /// The entries (clamped dofs omitted), in ascending dof order.
+    #[inline]
     pub fn entries(&self) -> &[ShapeEntry] {
         &self.entries[..self.len]
     }
 
     /// Iterator over the entries.
+    #[inline]
     pub fn iter(&self) -> impl Iterator<Item = &ShapeEntry> {
         self.entries().iter()
     }
 
     /// Index `e` of the element used (0-based; element `e` spans `[e h, (e+1) h]`).
+    #[inline]
     pub fn element(&self) -> usize {
         self.element
     }
 
     /// Local coordinate `ξ = (x − x_e)/h ∈ [0, 1]` inside that element.
+    #[inline]
     pub fn xi(&self) -> f64 {
         self.xi
     }

@@ -35,6 +35,7 @@ pub struct LinearRow {
 
 impl LinearRow {
     /// The entries (the clamped node omitted), ascending dof.
+    #[inline]
     pub fn entries(&self) -> &[LinearEntry] {
         &self.entries[..self.len]
     }

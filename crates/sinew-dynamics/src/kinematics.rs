@@ -30,6 +30,35 @@ pub(crate) fn add_col(m: &mut Matrix3xX<f64>, c: usize, v: &Vector3<f64>) {
     s[2] += v.z;
 }
 
+/// `dst.copy_from_slice(src)`; on the buffers of small models (3 to 12
+/// values) with the length a constant, so the copy is inline moves rather
+/// than a library call.
+#[inline(always)]
+pub(crate) fn copy_small(dst: &mut [f64], src: &[f64]) {
+    assert_eq!(dst.len(), src.len(), "copy between slices of different lengths");
+    match src.len() {
+        3 => dst[..3].copy_from_slice(&src[..3]),
+        6 => dst[..6].copy_from_slice(&src[..6]),
+        9 => dst[..9].copy_from_slice(&src[..9]),
+        12 => dst[..12].copy_from_slice(&src[..12]),
+        _ => dst.copy_from_slice(src),
+    }
+}
+
+/// `dst.fill(0.0)`, inline on small buffers (1 to 12 values) as [`copy_small`].
+#[inline(always)]
+pub(crate) fn zero_small(dst: &mut [f64]) {
+    match dst.len() {
+        1 => dst[0] = 0.0,
+        2 => dst[..2].fill(0.0),
+        3 => dst[..3].fill(0.0),
+        6 => dst[..6].fill(0.0),
+        9 => dst[..9].fill(0.0),
+        12 => dst[..12].fill(0.0),
+        _ => dst.fill(0.0),
+    }
+}
+
 /// Kinematic quantities of one body frame (world components).
 #[derive(Debug, Clone)]
 pub struct FrameKin {
@@ -67,11 +96,12 @@ impl FrameKin {
     }
 
     /// Overwrite with `other` without reallocating.
+    #[inline]
     pub fn copy_from(&mut self, other: &FrameKin) {
         self.rot = other.rot;
         self.pos = other.pos;
-        self.omega_partial.as_mut_slice().copy_from_slice(other.omega_partial.as_slice());
-        self.vel_partial.as_mut_slice().copy_from_slice(other.vel_partial.as_slice());
+        copy_small(self.omega_partial.as_mut_slice(), other.omega_partial.as_slice());
+        copy_small(self.vel_partial.as_mut_slice(), other.vel_partial.as_slice());
         self.omega = other.omega;
         self.vel = other.vel;
         self.alpha_rem = other.alpha_rem;
@@ -88,6 +118,7 @@ impl FrameKin {
     /// Move this frame's point by the body-fixed offset `d` (world components),
     /// in place: `v += ω × d`, `ã += α̃ × d + ω × (ω × d)`; `V_r += Ω_r × d`
     /// over the columns `cols`, which must hold every nonzero `Ω_r`.
+    #[inline]
     pub(crate) fn shift_origin(&mut self, d: &Vector3<f64>, cols: &[usize]) {
         self.pos += d;
         for &r in cols {
@@ -108,13 +139,16 @@ pub struct Axis {
     pub dir: Vector3<f64>,
     /// `Some((i, ±1))` if `dir = ±e_i` exactly.
     coord: Option<(usize, f64)>,
+    /// The next two axes `(i + 1, i + 2) mod 3` of a coordinate axis (else unused).
+    next: (usize, usize),
 }
 
 impl Axis {
     /// Classify the unit vector `dir`.
     pub fn new(dir: Vector3<f64>) -> Self {
         let coord = (0..3).find(|&i| dir[i].abs() == 1.0 && dir[(i + 1) % 3] == 0.0 && dir[(i + 2) % 3] == 0.0).map(|i| (i, dir[i]));
-        Axis { dir, coord }
+        let next = coord.map_or((1, 2), |(i, _)| ((i + 1) % 3, (i + 2) % 3));
+        Axis { dir, coord, next }
     }
 
     /// `R a` (world components of the axis fixed in the frame `R`).
@@ -132,10 +166,10 @@ impl Axis {
     #[inline]
     fn post_rotate(&self, r: &mut Matrix3<f64>, theta: f64) {
         match self.coord {
-            Some((i, sign)) => {
+            Some((_, sign)) => {
                 let (s, c) = theta.sin_cos();
                 let s = sign * s;
-                let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+                let (j, k) = self.next;
                 let (rj, rk) = (r.column(j).into_owned(), r.column(k).into_owned());
                 r.set_column(j, &(rj * c + rk * s));
                 r.set_column(k, &(rk * c - rj * s));
@@ -293,10 +327,15 @@ impl Shortening {
 
     /// Node sums at `(q, u)`: `G(x_0) = 0`, then
     /// `G(x_{e+1}) q = G(x_e) q + B_e q`, `qᵀ G(x_{e+1}) q = qᵀ G(x_e) q + q_eᵀ B_e q_e`, …
+    #[inline]
     pub fn update(&mut self, model: &Model, kc: &KinConsts, q: &[f64], u: &[f64]) {
-        if !self.any {
-            return;
+        if self.any {
+            self.update_links(model, kc, q, u);
         }
+    }
+
+    /// [`Shortening::update`] of the links that keep the shortening.
+    fn update_links(&mut self, model: &Model, kc: &KinConsts, q: &[f64], u: &[f64]) {
         for (f, link) in model.flexible.iter().enumerate() {
             let blocks = &kc.gram_elements[f];
             let nb = link.beam.n_dof();
@@ -341,6 +380,7 @@ pub(crate) struct SectionPoint {
 /// velocity `∂ṗ/∂u_g` (body frame) of every flex coordinate `g` it depends
 /// on: `N_i e_b − (G q_w)_i e_a`, `N_i e_n − (G q_v)_i e_a`, `L_k e_a`.
 /// `sh` holds the node sums of the shortening at `(q, u)` ([`Shortening::update`]).
+#[inline]
 pub(crate) fn section_point(model: &Model, sc: &StationConsts, q: &[f64], u: &[f64], sh: &Shortening, parts: &mut Vec<(usize, Vector3<f64>)>) -> SectionPoint {
     let link = &model.flexible[sc.flex];
     let (ea, eb, en) = (link.axis.into_inner(), link.bending.into_inner(), sc.normal);
@@ -410,24 +450,29 @@ pub(crate) fn section_point(model: &Model, sc: &StationConsts, q: &[f64], u: &[f
 /// Move frame `a` (a copy of flexible link `sc.flex`'s carrier frame) to the
 /// section at station `sc`: origin on the deformed axis (deflection,
 /// shortening, stretch) and orientation rotated by the slopes and the twist
-/// (`cols`: the coordinates `a` depends on, the link's own included),
+/// (`carrier_cols`: the coordinates the carrier frame depends on, which
+/// must hold every nonzero `Ω_r` of `a`),
 /// `R_s = Rot(e_n, w') Rot(−e_b, v') Rot(e_a, φ)`, each rotation about an axis
 /// fixed in the previous frame, so `ω += a_k θ̇_k` and `α̃ += ω × a_k θ̇_k` in
 /// turn (the chain rule of successive rotations; paper §2: the tip body
 /// "rotates by q1 + q3").
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn apply_section(model: &Model, sc: &StationConsts, q: &[f64], u: &[f64], sh: &Shortening, a: &mut FrameKin, cols: &[usize], parts: &mut Vec<(usize, Vector3<f64>)>) {
+#[inline]
+pub(crate) fn apply_section(model: &Model, sc: &StationConsts, q: &[f64], u: &[f64], sh: &Shortening, a: &mut FrameKin, carrier_cols: &[usize], parts: &mut Vec<(usize, Vector3<f64>)>) {
     let sp = section_point(model, sc, q, u, sh, parts);
     let r = a.rot;
     let c = r * sp.pos;
     let omega_p = a.omega;
-    a.shift_origin(&c, cols);
+    // Before the section's own rotation only the carrier's Ω_r are nonzero.
+    a.shift_origin(&c, carrier_cols);
     for (g, v) in parts.iter() {
         add_col(&mut a.vel_partial, *g, &(r * v));
     }
     let v_rel = r * sp.vel;
     a.vel += v_rel;
-    a.acc_rem += 2.0 * omega_p.cross(&v_rel) + r * sp.acc;
+    let coriolis = 2.0 * omega_p.cross(&v_rel);
+    // p̈|_{u̇=0} is the shortening's alone (exactly zero without it).
+    a.acc_rem += if sc.gram_local.is_some() { coriolis + r * sp.acc } else { coriolis };
     let mut rot = SectionRotation { rot: a.rot, omega: a.omega, alpha_rem: a.alpha_rem };
     section_rotation(model, sc, q, u, &mut rot, parts, true);
     for (g, w) in parts.iter() {
@@ -454,6 +499,7 @@ pub(crate) struct SectionRotation {
 /// With `twist == false` the orientation stops before the twist rotation
 /// (the rates include it): enough for the section's axis `R_s e_a`, which
 /// the twist about `e_a` leaves in place.
+#[inline]
 pub(crate) fn section_rotation(model: &Model, sc: &StationConsts, q: &[f64], u: &[f64], r: &mut SectionRotation, parts: &mut Vec<(usize, Vector3<f64>)>, twist: bool) {
     let link = &model.flexible[sc.flex];
     parts.clear();
@@ -585,8 +631,8 @@ pub fn fwd_kinematics(model: &Model, kc: &KinConsts, q: &[f64], u: &[f64], frame
             let f = &mut frames[k];
             f.rot = Matrix3::identity();
             f.pos = Vector3::zeros();
-            f.omega_partial.as_mut_slice().fill(0.0);
-            f.vel_partial.as_mut_slice().fill(0.0);
+            zero_small(f.omega_partial.as_mut_slice());
+            zero_small(f.vel_partial.as_mut_slice());
             f.omega = Vector3::zeros();
             f.vel = Vector3::zeros();
             f.alpha_rem = Vector3::zeros();
@@ -602,7 +648,7 @@ pub fn fwd_kinematics(model: &Model, kc: &KinConsts, q: &[f64], u: &[f64], frame
         // Every partial of the frames built here vanishes outside the body's dependencies.
         let cols = &kc.deps[k];
         if let Some(sc) = &kc.joint_stations[j] {
-            apply_section(model, sc, q, u, sh, a, cols, parts);
+            apply_section(model, sc, q, u, sh, a, &kc.deps[joint.parent], parts);
         }
         let jf = &kc.joint_frames[j];
         if let Some(t) = &jf.shift {

@@ -38,7 +38,7 @@ use sinew_model::Model;
 use sinew_muscle::MuscleOutputs;
 
 pub use kinematics::{FrameKin, KinConsts, StationConsts};
-use kinematics::col;
+use kinematics::{col, copy_small, zero_small};
 use nalgebra::Matrix3;
 use sinew_model::BodyId;
 
@@ -194,9 +194,21 @@ impl EvalCache {
     }
 }
 
-/// Bitwise equality of two slices (the cache must not reuse results across a change of even one ulp).
-fn same_bits(a: &[f64], b: &[f64]) -> bool {
-    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+/// Whether `cache` is bitwise `x` (the cache must not reuse results across a
+/// change of even one ulp); either way `cache` holds `x` afterwards (compared
+/// and copied in one pass).
+fn same_bits_take(cache: &mut Vec<f64>, x: &[f64]) -> bool {
+    if cache.len() != x.len() {
+        cache.clear();
+        cache.extend_from_slice(x);
+        return false;
+    }
+    let mut same = true;
+    for (c, &v) in cache.iter_mut().zip(x) {
+        same &= c.to_bits() == v.to_bits();
+        *c = v;
+    }
+    same
 }
 
 /// Cholesky factor `A = L Lᵀ` of a symmetric positive definite matrix (the
@@ -222,64 +234,27 @@ impl CholFactor {
         let m = sub.map_or(n, <[usize]>::len);
         self.n = m;
         self.l.resize(m * m, 0.0);
-        for j in 0..m {
-            let (done, rest) = self.l.split_at_mut(j * m);
-            let cj = &mut rest[j..m];
-            let src = &a[sub.map_or(j, |s| s[j]) * n..][..n];
-            match sub {
-                None => cj.copy_from_slice(&src[j..]),
-                Some(s) => cj.iter_mut().zip(&s[j..]).for_each(|(d, &r)| *d = src[r]),
-            }
-            // l_j = a_j − Σ_{k<j} L_jk l_k (rows j..m), each entry summed in
-            // ascending k either way: by whole columns (vectorizable) or, on a
-            // small matrix, where setting up vector loops costs more than
-            // they save, entry by entry.
-            if m > SMALL_CHOLESKY {
-                for ck in done.chunks_exact(m) {
-                    let ljk = ck[j];
-                    if ljk != 0.0 {
-                        cj.iter_mut().zip(&ck[j..]).for_each(|(d, &lk)| *d -= ljk * lk);
-                    }
-                }
-            } else {
-                for (i, d) in (j..m).zip(cj.iter_mut()) {
-                    for k in 0..j {
-                        let ljk = done[k * m + j];
-                        if ljk != 0.0 {
-                            *d -= ljk * done[k * m + i];
-                        }
-                    }
-                }
-            }
-            let d = cj[0];
-            if d.is_nan() || d <= 0.0 {
-                return false;
-            }
-            let s = d.sqrt();
-            cj[0] = s;
-            cj[1..].iter_mut().for_each(|v| *v /= s);
+        // The smallest whole matrices with the size a constant: the same
+        // operations, unrolled and without bounds checks.
+        match (sub, m) {
+            (None, 2) => factor_in(&mut self.l[..4], 2, 2, &a[..4], None),
+            (None, 3) => factor_in(&mut self.l[..9], 3, 3, &a[..9], None),
+            (None, 4) => factor_in(&mut self.l[..16], 4, 4, &a[..16], None),
+            _ => factor_in(&mut self.l, m, n, a, sub),
         }
-        true
     }
 
     /// `x = A⁻¹ b` in place, for one right-hand side of length `n`:
     /// `L y = b` forward, then `Lᵀ x = y` backward.
+    #[inline]
     fn solve_slice(&self, b: &mut [f64]) {
-        let (m, l) = (self.n, &self.l[..]);
+        let m = self.n;
         assert_eq!(b.len(), m);
-        for j in 0..m {
-            let yj = b[j] / l[j * m + j];
-            b[j] = yj;
-            for i in j + 1..m {
-                b[i] -= l[j * m + i] * yj;
-            }
-        }
-        for j in (0..m).rev() {
-            let mut x = b[j];
-            for i in j + 1..m {
-                x -= l[j * m + i] * b[i];
-            }
-            b[j] = x / l[j * m + j];
+        match m {
+            2 => solve_in(&self.l[..4], 2, b),
+            3 => solve_in(&self.l[..9], 3, b),
+            4 => solve_in(&self.l[..16], 4, b),
+            _ => solve_in(&self.l, m, b),
         }
     }
 
@@ -291,6 +266,70 @@ impl CholFactor {
         for col in b.as_mut_slice().chunks_exact_mut(self.n) {
             self.solve_slice(col);
         }
+    }
+}
+
+/// [`CholFactor::factor`] into `l` (`m × m`) of `a` (`n × n`, or its submatrix `sub`).
+#[inline(always)]
+fn factor_in(l: &mut [f64], m: usize, n: usize, a: &[f64], sub: Option<&[usize]>) -> bool {
+    for j in 0..m {
+        let (done, rest) = l.split_at_mut(j * m);
+        let cj = &mut rest[j..m];
+        let src = &a[sub.map_or(j, |s| s[j]) * n..][..n];
+        // l_j = a_j − Σ_{k<j} L_jk l_k (rows j..m), each entry summed in
+        // ascending k either way: by whole columns (vectorizable) or, on a
+        // small matrix, where setting up vector loops (and copying the
+        // column first) costs more than they save, entry by entry.
+        if m > SMALL_CHOLESKY {
+            match sub {
+                None => cj.copy_from_slice(&src[j..]),
+                Some(s) => cj.iter_mut().zip(&s[j..]).for_each(|(d, &r)| *d = src[r]),
+            }
+            for ck in done.chunks_exact(m) {
+                let ljk = ck[j];
+                if ljk != 0.0 {
+                    cj.iter_mut().zip(&ck[j..]).for_each(|(d, &lk)| *d -= ljk * lk);
+                }
+            }
+        } else {
+            for (i, d) in (j..m).zip(cj.iter_mut()) {
+                let mut x = src[sub.map_or(i, |s| s[i])];
+                for k in 0..j {
+                    let ljk = done[k * m + j];
+                    if ljk != 0.0 {
+                        x -= ljk * done[k * m + i];
+                    }
+                }
+                *d = x;
+            }
+        }
+        let d = cj[0];
+        if d.is_nan() || d <= 0.0 {
+            return false;
+        }
+        let s = d.sqrt();
+        cj[0] = s;
+        cj[1..].iter_mut().for_each(|v| *v /= s);
+    }
+    true
+}
+
+/// [`CholFactor::solve_slice`] with the factor `l` (`m × m`).
+#[inline(always)]
+fn solve_in(l: &[f64], m: usize, b: &mut [f64]) {
+    for j in 0..m {
+        let yj = b[j] / l[j * m + j];
+        b[j] = yj;
+        for i in j + 1..m {
+            b[i] -= l[j * m + i] * yj;
+        }
+    }
+    for j in (0..m).rev() {
+        let mut x = b[j];
+        for i in j + 1..m {
+            x -= l[j * m + i] * b[i];
+        }
+        b[j] = x / l[j * m + j];
     }
 }
 
@@ -378,6 +417,8 @@ pub struct Dynamics<'m> {
     anchor_deps: Vec<Vec<usize>>,
     /// Per muscle: the anchors of its path points (empty for polynomial paths).
     muscle_anchors: Vec<Vec<usize>>,
+    /// Per muscle: its polynomial moment arms on joint coordinates.
+    muscle_arms: Vec<Vec<ArmTerm>>,
     /// Per muscle: its derived constants ([`sinew_muscle::Musculotendon::constants`];
     /// the model is borrowed immutably, so they cannot go stale).
     muscle_consts: Vec<sinew_muscle::MuscleConstants>,
@@ -496,7 +537,8 @@ impl<'m> Dynamics<'m> {
                 (i.m12 == 0.0 && i.m13 == 0.0 && i.m21 == 0.0 && i.m23 == 0.0 && i.m31 == 0.0 && i.m32 == 0.0 && i.m11 == i.m22 && i.m11 == i.m33).then_some(i.m11)
             })
             .collect();
-        Dynamics { model, kc: KinConsts::new(model), beams, deps, anchors, anchor_deps, muscle_anchors, muscle_consts, isotropic_inertia, contact: None, point_assembly: false, ws }
+        let muscle_arms = (0..nm).map(|i| ArmTerm::of_muscle(model, i)).collect();
+        Dynamics { model, kc: KinConsts::new(model), beams, deps, anchors, anchor_deps, muscle_anchors, muscle_arms, muscle_consts, isotropic_inertia, contact: None, point_assembly: false, ws }
     }
 
     /// Stage 4 by Gauss points on every flexible link (`true`), or, the
@@ -613,8 +655,8 @@ impl<'m> Dynamics<'m> {
         let result = self.evaluate(y, inputs);
         if result.is_ok() {
             let (_, u, _) = self.split(y);
-            dydt[..n].copy_from_slice(u);
-            dydt[n..2 * n].copy_from_slice(self.ws.udot.as_slice());
+            copy_small(&mut dydt[..n], u);
+            copy_small(&mut dydt[n..2 * n], self.ws.udot.as_slice());
             for (i, r) in self.ws.muscle_rates.iter().enumerate() {
                 dydt[2 * n + 3 * i..2 * n + 3 * i + 3].copy_from_slice(r);
             }
@@ -626,8 +668,9 @@ impl<'m> Dynamics<'m> {
     fn evaluate(&mut self, y: &[f64], inputs: Inputs<'_>) -> Result<(), DynamicsError> {
         let (q, u, ms) = self.split(y);
         let c = &mut self.ws.cache;
-        let same_q = c.q_valid && same_bits(&c.q, q);
-        let same_qu = same_q && c.qu_valid && same_bits(&c.u, u);
+        // `c.q`, `c.u` take the new state now; they count only where the flags say so.
+        let same_q = same_bits_take(&mut c.q, q) && c.q_valid;
+        let same_qu = same_bits_take(&mut c.u, u) && same_q && c.qu_valid;
         // Whatever is recomputed below is invalid until the evaluation succeeds.
         c.qu_valid &= same_qu;
         c.q_valid &= same_q;
@@ -641,17 +684,9 @@ impl<'m> Dynamics<'m> {
             self.fwd_contact()?;
             self.assemble_body(q, u, !same_q);
         }
-        self.add_applied();
+        self.add_applied(same_qu);
         self.acceleration(inputs.prescribed, same_q)?;
         let c = &mut self.ws.cache;
-        if !same_q {
-            c.q.clear();
-            c.q.extend_from_slice(q);
-        }
-        if !same_qu {
-            c.u.clear();
-            c.u.extend_from_slice(u);
-        }
         c.q_valid = true;
         c.qu_valid = true;
         Ok(())
@@ -668,10 +703,10 @@ impl<'m> Dynamics<'m> {
         let m = self.model;
         let ws = &mut self.ws;
         kinematics::fwd_kinematics(m, &self.kc, q, u, &mut ws.frames, &mut ws.parts, &mut ws.shortening);
-        for ((a, fr), cols) in self.anchors.iter().zip(ws.anchor_frames.iter_mut()).zip(&self.anchor_deps) {
+        for (a, fr) in self.anchors.iter().zip(ws.anchor_frames.iter_mut()) {
             if let Some(sc) = &a.station {
                 fr.copy_from(&ws.frames[a.body]);
-                kinematics::apply_section(m, sc, q, u, &ws.shortening, fr, cols, &mut ws.parts);
+                kinematics::apply_section(m, sc, q, u, &ws.shortening, fr, &self.deps[a.body], &mut ws.parts);
             }
         }
     }
@@ -730,23 +765,30 @@ impl<'m> Dynamics<'m> {
         let m = self.model;
         let mut tau = std::mem::take(&mut self.ws.joint_torque);
         let mut gf = std::mem::replace(&mut self.ws.gen_force, DVector::zeros(0));
-        tau.iter_mut().for_each(|t| *t = 0.0);
-        gf.fill(0.0);
+        zero_small(&mut tau);
+        zero_small(gf.as_mut_slice());
         for (t, x) in tau.iter_mut().zip(inputs.joint_torques) {
             *t += x;
         }
         let mut result = Ok(());
-        for (i, mu) in m.muscles.iter().enumerate() {
-            let geometric = !self.muscle_anchors[i].is_empty();
+        // The per-muscle outputs, out of the workspace while the paths read the frames.
+        let mut lengths = std::mem::take(&mut self.ws.muscle_length);
+        let mut rates_out = std::mem::take(&mut self.ws.muscle_rates);
+        let mut outputs = std::mem::take(&mut self.ws.muscles);
+        let per_muscle = m.muscles.iter().zip(&self.muscle_anchors).zip(&self.muscle_consts).zip(ms.chunks_exact(3));
+        let slots = lengths.iter_mut().zip(rates_out.iter_mut()).zip(outputs.iter_mut());
+        for (i, ((((mu, anchors), consts), st), ((len_slot, rate_slot), out_slot))) in per_muscle.zip(slots).enumerate() {
+            let geometric = !anchors.is_empty();
             let mut arms = [0.0; KEPT_ARMS];
-            let l_mt = if geometric { self.path_length(i, q) } else { polynomial_length_and_arms(m, i, q, &mut arms) };
+            let terms = &self.muscle_arms[i][..];
+            let l_mt = if geometric { self.path_length(i, q) } else { polynomial_length_and_arms(mu.length_at_zero, terms, q, &mut arms) };
             let exc = inputs.excitations.get(i).copied().unwrap_or(0.0);
-            let state = [ms[3 * i], ms[3 * i + 1], ms[3 * i + 2]];
-            let ft = match mu.mtu.derivatives_with(&self.muscle_consts[i], exc, state, l_mt) {
+            let state = [st[0], st[1], st[2]];
+            let ft = match mu.mtu.derivatives_with(consts, exc, state, l_mt) {
                 Ok((rates, out)) => {
-                    self.ws.muscle_length[i] = l_mt;
-                    self.ws.muscle_rates[i] = rates;
-                    self.ws.muscles[i] = out;
+                    *len_slot = l_mt;
+                    *rate_slot = rates;
+                    *out_slot = out;
                     out.tendon_force
                 }
                 Err(source) => {
@@ -755,11 +797,9 @@ impl<'m> Dynamics<'m> {
                 }
             };
             if !geometric {
-                for (k, (j, arm)) in mu.moment_arms.iter().enumerate() {
-                    if let Some(c) = m.joints[*j].coord {
-                        let r = arms.get(k).copied().unwrap_or_else(|| arm.moment_arm(q[c]));
-                        tau[c] += r * ft;
-                    }
+                for (k, t) in terms.iter().enumerate() {
+                    let r = arms.get(k).copied().unwrap_or_else(|| t.integral_and_arm(q).1);
+                    tau[t.coord] += r * ft;
                 }
             } else if ft != 0.0 {
                 self.path_forces(i, ft, |a, f| {
@@ -779,6 +819,9 @@ impl<'m> Dynamics<'m> {
                 }
             }
         }
+        self.ws.muscle_length = lengths;
+        self.ws.muscle_rates = rates_out;
+        self.ws.muscles = outputs;
         self.ws.joint_torque = tau;
         self.ws.gen_force = gf;
         result
@@ -800,7 +843,7 @@ impl<'m> Dynamics<'m> {
     pub fn fwd_assemble(&mut self, q: &[f64], u: &[f64], mass: bool) {
         self.ws.cache.invalidate();
         self.assemble_body(q, u, mass);
-        self.add_applied();
+        self.add_applied(false);
     }
 
     /// Stage 4's own terms: `M` (if `mass`) and the inertia, gravity, elastic
@@ -809,9 +852,9 @@ impl<'m> Dynamics<'m> {
         let m = self.model;
         let ws = &mut self.ws;
         if mass {
-            ws.mass.as_mut_slice().fill(0.0);
+            zero_small(ws.mass.as_mut_slice());
         }
-        ws.forcing.as_mut_slice().fill(0.0);
+        zero_small(ws.forcing.as_mut_slice());
         let g = m.gravity;
         let n = m.n_coords;
         for (k, body) in m.bodies.iter().enumerate() {
@@ -989,20 +1032,23 @@ impl<'m> Dynamics<'m> {
         if mass {
             // Only the upper triangle was accumulated: mirror it.
             let ms = ws.mass.as_mut_slice();
-            for c in 0..n {
-                for r in c + 1..n {
-                    ms[r + c * n] = ms[c + r * n];
-                }
+            match n {
+                2 => mirror_upper(&mut ms[..4], 2),
+                3 => mirror_upper(&mut ms[..9], 3),
+                _ => mirror_upper(ms, n),
             }
         }
-        ws.forcing_body.copy_from(&ws.forcing);
+        copy_small(ws.forcing_body.as_mut_slice(), ws.forcing.as_slice());
     }
 
     /// `f = f_body + τ + Q`: the joint torques of stage 2, the path and contact forces.
-    fn add_applied(&mut self) {
+    /// `restore`: `f` no longer holds `f_body` (it does right after stage 4).
+    fn add_applied(&mut self, restore: bool) {
         let ws = &mut self.ws;
         let f = ws.forcing.as_mut_slice();
-        f.copy_from_slice(ws.forcing_body.as_slice());
+        if restore {
+            copy_small(f, ws.forcing_body.as_slice());
+        }
         for (f, t) in f.iter_mut().zip(&ws.joint_torque) {
             *f += t;
         }
@@ -1047,7 +1093,7 @@ impl<'m> Dynamics<'m> {
         let chol = ws.chol.as_ref().expect("factored above");
         if prescribed.is_empty() {
             ws.drive_force.clear();
-            ws.udot.copy_from(&ws.forcing);
+            copy_small(ws.udot.as_mut_slice(), ws.forcing.as_slice());
             chol.solve_mut(&mut ws.udot);
             return Ok(());
         }
@@ -1274,6 +1320,7 @@ pub fn limit_force(law: &sinew_model::LimitLaw, q: f64, qd: f64, lower: f64, upp
 
 /// A force `force` (world) at world point `p` of frame `fr`: its generalized
 /// force on every speed `r` in `deps` is `V_p,r · F = V_r · F + Ω_r · ((p − o) × F)`.
+#[inline]
 pub(crate) fn apply_point_force(fr: &FrameKin, deps: &[usize], p: &Vector3<f64>, force: &Vector3<f64>, out: &mut [f64]) {
     let m = (p - fr.pos).cross(force);
     for &c in deps {
@@ -1336,11 +1383,24 @@ fn dot_k<const D: usize>(a: &[f64; D], b: &[f64; D]) -> f64 {
 /// triangle), `C = K B` for a symmetric (spatial) inertia `K`, so that `Bᵀ K B`
 /// is symmetric: one mass element's share `Σ m V_r·V_c + Ω_r·I Ω_c` of
 /// Kane's equations.
+#[inline]
 fn add_sym_pairs<const D: usize>(mass: &mut DMatrix<f64>, idx: &[usize], b: &[[f64; D]], c: &[[f64; D]]) {
     debug_assert!(idx.windows(2).all(|w| w[0] < w[1]), "ascending, distinct coordinates");
     debug_assert!(b.len() == idx.len() && c.len() == idx.len());
     let n = mass.nrows();
     let ms = mass.as_mut_slice();
+    // A few coordinates, the count a constant: the same sums, unrolled.
+    match idx.len() {
+        1 => add_sym_in(ms, n, &idx[..1], &b[..1], &c[..1]),
+        2 => add_sym_in(ms, n, &idx[..2], &b[..2], &c[..2]),
+        3 => add_sym_in(ms, n, &idx[..3], &b[..3], &c[..3]),
+        _ => add_sym_in(ms, n, idx, b, c),
+    }
+}
+
+/// [`add_sym_pairs`] on the column-major `n × n` storage `ms`.
+#[inline(always)]
+fn add_sym_in<const D: usize>(ms: &mut [f64], n: usize, idx: &[usize], b: &[[f64; D]], c: &[[f64; D]]) {
     for (j, (&cc, cj)) in idx.iter().zip(c).enumerate() {
         let dst = &mut ms[cc * n..(cc + 1) * n];
         for (&r, bi) in idx[..=j].iter().zip(b) {
@@ -1349,8 +1409,19 @@ fn add_sym_pairs<const D: usize>(mass: &mut DMatrix<f64>, idx: &[usize], b: &[[f
     }
 }
 
+/// Copy the upper triangle of the column-major `n × n` `ms` to its lower one.
+#[inline(always)]
+fn mirror_upper(ms: &mut [f64], n: usize) {
+    for c in 0..n {
+        for r in c + 1..n {
+            ms[r + c * n] = ms[c + r * n];
+        }
+    }
+}
+
 /// `M[r][o + g] += B_r · A_g` for every `r ∈ idx` and own coordinate `g`
 /// (stored in the upper triangle): the carrier × own coupling of a flexible link.
+#[inline]
 fn add_cross_pairs(mass: &mut DMatrix<f64>, idx: &[usize], b: &[Six], o: usize, a: &[Six]) {
     let n = mass.nrows();
     let ms = mass.as_mut_slice();
@@ -1411,19 +1482,55 @@ fn polynomial_length(model: &Model, i: usize, q: &[f64]) -> f64 {
 /// pass (the rest are evaluated again for the torque).
 const KEPT_ARMS: usize = 4;
 
-/// [`polynomial_length`] (bitwise), also writing `r_j(q_j)` of the muscle's `k`-th
-/// moment arm to `arms[k]` where `arms` has room (the length integral and the arm
-/// share the powers of `q_j`).
-fn polynomial_length_and_arms(model: &Model, i: usize, q: &[f64], arms: &mut [f64]) -> f64 {
-    let mu = &model.muscles[i];
-    let mut l = mu.length_at_zero;
-    for (k, (j, arm)) in mu.moment_arms.iter().enumerate() {
-        if let Some(c) = model.joints[*j].coord {
-            let (int, r) = arm.integral_and_moment_arm(q[c]);
-            l -= int;
-            if let Some(slot) = arms.get_mut(k) {
-                *slot = r;
-            }
+/// One polynomial moment arm `r(θ) = Σ c_n θⁿ` of a muscle on joint coordinate
+/// `coord`, with the coefficients of its integral `∫_0^θ r = θ Σ c_n/(n + 1) θⁿ`
+/// divided out once (bitwise the quotients that
+/// `MomentArmPolynomial::integral_and_moment_arm` forms per call).
+#[derive(Debug, Clone)]
+struct ArmTerm {
+    coord: usize,
+    /// `(c_n, c_n/(n + 1))`, highest order first (Horner order).
+    coefs: Vec<(f64, f64)>,
+}
+
+impl ArmTerm {
+    /// The polynomial moment arms of muscle `i` on joints with a coordinate, in model order.
+    fn of_muscle(model: &Model, i: usize) -> Vec<ArmTerm> {
+        let mu = &model.muscles[i];
+        mu.moment_arms
+            .iter()
+            .filter_map(|(j, arm)| {
+                let coord = model.joints[*j].coord?;
+                let coefs = arm.coefficients.iter().enumerate().rev().map(|(n, &c)| (c, c / (n as f64 + 1.0))).collect();
+                Some(ArmTerm { coord, coefs })
+            })
+            .collect()
+    }
+
+    /// `(∫_0^θ r dφ, r(θ))` at `θ = q[coord]`, by the recurrences of
+    /// `integral_and_moment_arm` (bitwise its values).
+    #[inline]
+    fn integral_and_arm(&self, q: &[f64]) -> (f64, f64) {
+        let theta = q[self.coord];
+        let (mut int, mut arm) = (0.0, 0.0);
+        for &(c, ci) in &self.coefs {
+            int = int * theta + ci;
+            arm = arm * theta + c;
+        }
+        (theta * int, arm)
+    }
+}
+
+/// [`polynomial_length`] (bitwise) of a muscle with moment arms `terms`, also
+/// writing `r_k(q)` of its `k`-th to `arms[k]` where `arms` has room (the length
+/// integral and the arm share the powers of `q_j`).
+fn polynomial_length_and_arms(length_at_zero: f64, terms: &[ArmTerm], q: &[f64], arms: &mut [f64]) -> f64 {
+    let mut l = length_at_zero;
+    for (k, t) in terms.iter().enumerate() {
+        let (int, r) = t.integral_and_arm(q);
+        l -= int;
+        if let Some(slot) = arms.get_mut(k) {
+            *slot = r;
         }
     }
     l

@@ -48,6 +48,8 @@ struct Coord {
     n1: f64,
     /// `∫ρ x N_g` [kg m or kg m²].
     nx: f64,
+    /// `∫ρ Φ_g = n1_g D_k` (body frame).
+    n1d: Vector3<f64>,
     /// Its row of `M` in [`ShapeIntegrals::pairs`].
     row: std::ops::Range<usize>,
 }
@@ -91,8 +93,20 @@ pub(crate) struct ShapeIntegrals {
     /// Per pair `k ≤ l` of `comps`: `J_kl = (D_k·D_l) 1 − ½ (D_k D_lᵀ + D_l D_kᵀ)`
     /// (`k = l`: `|D_k|² 1 − D_k D_kᵀ`), so that `J = Σ_{k≤l} (E_kl + E_lk) J_kl`
     /// (`E_kk` once) for `E = Σ E_kl D_k D_lᵀ`: `tr(E) 1 − E` by symmetric parts.
-    jbasis: Vec<(usize, usize, Matrix3<f64>)>,
+    /// Only the pairs `(k, l)`; the matrices are in `jterms`.
+    jbasis: Vec<(usize, usize)>,
+    /// The nonzero entries of the (symmetric) `J_kl` on and above the
+    /// diagonal as `(entry, index in jbasis, value)`, by entry then pair:
+    /// each `J_ij = Σ_t (J_t)_ij c_t` summed in `jbasis` order, the zero
+    /// products skipped (with axis-aligned `D`, 6 of 27 entries remain).
+    jterms: Vec<(usize, usize, f64)>,
+    /// Per field `k`: the `(l, D_l × D_k)` with `l` in `comps` and a nonzero
+    /// cross product (the carrier coupling `P_g × D_k = Σ_l (P_g)_l D_l × D_k`).
+    agg_cross: [Vec<(usize, Vector3<f64>)>; 3],
 }
+
+/// Row and column of the upper-triangle entries of a symmetric 3 × 3 matrix, in `jterms` order.
+const UPPER: [(usize, usize); 6] = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)];
 
 /// The beam's particles as one deformed cloud, body frame: what its carrier's
 /// speeds see.
@@ -171,18 +185,27 @@ impl ShapeIntegrals {
                     own_mass.push((o + i, o + j, vm));
                 }
             }
-            coords.push(Coord { g: o + i, local: i, field: k, n1: n1[i], nx: nx[i], row: start..pairs.len() });
+            coords.push(Coord { g: o + i, local: i, field: k, n1: n1[i], nx: nx[i], n1d: n1[i] * dirs[k], row: start..pairs.len() });
         }
         let fields: Vec<usize> = (0..3).filter(|&k| coords.iter().any(|c| c.field == k)).collect();
         let comps: Vec<usize> = (0..3).filter(|&k| k == 0 || fields.contains(&k)).collect();
         let mut jbasis = Vec::new();
+        let mut jmats = Vec::new();
         for (i, &k) in comps.iter().enumerate() {
             for &l in &comps[i..] {
                 let sym = 0.5 * (dirs[k] * dirs[l].transpose() + dirs[l] * dirs[k].transpose());
-                jbasis.push((k, l, Matrix3::identity() * gram[k][l] - sym));
+                jbasis.push((k, l));
+                jmats.push(Matrix3::identity() * gram[k][l] - sym);
             }
         }
-        Some(ShapeIntegrals { dirs, gram, cross, mass, mx, mxx, coords, pairs, fields, comps, own_mass, jbasis })
+        let jterms = UPPER
+            .iter()
+            .enumerate()
+            .flat_map(|(en, &(r, c))| jmats.iter().enumerate().map(move |(t, b)| (en, t, b[(r, c)])))
+            .filter(|&(_, _, v)| v != 0.0)
+            .collect();
+        let agg_cross = [0, 1, 2].map(|k| comps.iter().map(|&l| (l, cross[l][k])).filter(|(_, c)| *c != Vector3::zeros()).collect());
+        Some(ShapeIntegrals { dirs, gram, cross, mass, mx, mxx, coords, pairs, fields, comps, own_mass, jbasis, jterms, agg_cross })
     }
 
     /// `m = ∫ρ` [kg].
@@ -191,6 +214,7 @@ impl ShapeIntegrals {
     }
 
     /// `M[g][h] += ∫ρ Φ_g·Φ_h` (upper triangle), constant.
+    #[inline]
     pub(crate) fn add_own_mass(&self, mass: &mut nalgebra::DMatrix<f64>) {
         let n = mass.nrows();
         let ms = mass.as_mut_slice();
@@ -250,7 +274,8 @@ impl ShapeIntegrals {
                 gamma[k][l] = -2.0 * omega.dot(&self.cross[l][k]);
             }
         }
-        // Components on D: S, ∫ρ w, ∫ρ x c_l, E, N.
+        // Components on D: S, ∫ρ w, ∫ρ x c_l, E, N. The small sums run over all
+        // three components: those outside `comps` add exact zeros.
         let (mut s, mut w1, mut xc) = ([self.mx, 0.0, 0.0], [0.0; 3], [self.mxx, 0.0, 0.0]);
         let (mut e, mut nm) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);
         for c in &self.coords {
@@ -264,25 +289,34 @@ impl ShapeIntegrals {
             s[k] += c.n1 * qg;
             w1[k] += c.n1 * ug;
             xc[k] += c.nx * qg;
-            for &l in comps {
+            for l in 0..3 {
                 e[k][l] += qg * y[l];
                 nm[k][l] += ug * y[l];
             }
             if let Some(agg) = agg.as_deref_mut() {
-                let t = comps.iter().fold(Vector3::zeros(), |t, &l| t + self.cross[l][k] * y[l]);
-                agg[c.local] = six(&(c.n1 * d[k]), &t);
+                let t = self.agg_cross[k].iter().fold(Vector3::zeros(), |t, (l, x)| t + x * y[*l]);
+                agg[c.local] = six(&c.n1d, &t);
             }
         }
-        for &l in comps {
+        for l in 0..3 {
             e[0][l] += xc[l];
         }
         let on_d = |v: &[f64; 3]| comps.iter().fold(Vector3::zeros(), |t, &k| t + d[k] * v[k]);
-        // J = tr(E) 1 − E by the symmetric parts of D_k D_lᵀ; N_b ω = Σ nm_kl D_k (D_l·ω) and tr N_b.
-        let j = self.jbasis.iter().fold(Matrix3::zeros(), |j, &(k, l, ref b)| j + b * if k == l { e[k][k] } else { e[k][l] + e[l][k] });
+        // J = tr(E) 1 − E by the symmetric parts of D_k D_lᵀ (upper entries, mirrored);
+        // N_b ω = Σ nm_kl D_k (D_l·ω) and tr N_b.
+        let mut cj = [0.0; 6];
+        for (cv, &(k, l)) in cj.iter_mut().zip(&self.jbasis) {
+            *cv = if k == l { e[k][k] } else { e[k][l] + e[l][k] };
+        }
+        let mut ju = [0.0; 6];
+        for &(en, t, b) in &self.jterms {
+            ju[en] += b * cj[t];
+        }
+        let j = Matrix3::new(ju[0], ju[1], ju[2], ju[1], ju[3], ju[4], ju[2], ju[4], ju[5]);
         let (mut nw, mut tr_n) = (Vector3::zeros(), 0.0);
         for &k in comps {
             let mut nwk = 0.0;
-            for &l in comps {
+            for l in 0..3 {
                 nwk += nm[k][l] * dw[l];
                 tr_n += nm[k][l] * self.gram[k][l];
             }
