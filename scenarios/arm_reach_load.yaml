@@ -29,6 +29,8 @@ excitations:
   # whole reach (tuned by a scan: flexors 0.04–0.12 × extensors 0.05–0.10; with
   # flexors at 0.075 the elbow extends to 0.36 rad, at 0.12 it flexes to the
   # 2.27 rad stop — constant excitation has no feedback, so the window is narrow).
+  # For a closed-loop hold see `feedback` excitations (docs/scenario-format.md)
+  # and scenarios/arm_reach_feedback.yaml.
   BIClong: { constant: 0.08 }
   BICshort: { constant: 0.08 }
   BRA: { constant: 0.08 }

@@ -71,6 +71,17 @@ impl Activation {
         (u - (beta + (1.0 - beta) * u) * a) / self.tau_act
     }
 
+    /// `∂(da/dt)/∂u` \[1/s\] of eq. 1.1: `(1 − (1 − β) a) / τ_act` for `0 < u < 1`, and 0
+    /// where [`Activation::derivative`]'s clamp of `u` is active (`u ≤ 0` or `u ≥ 1`).
+    /// (`da/dt` is linear in `u` between the clamps.)
+    pub fn excitation_derivative(&self, u: f64, a: f64) -> f64 {
+        if u > 0.0 && u < 1.0 {
+            (1.0 - (1.0 - self.beta()) * a) / self.tau_act
+        } else {
+            0.0
+        }
+    }
+
     /// Steady state of eq. 1.1 for constant `u` (clamped to `[0, 1]`):
     /// `a_ss = u / (β + (1 - β) u)` \[-\]. Not equal to `u` for `0 < u < 1`.
     pub fn steady_state(&self, u: f64) -> f64 {
@@ -128,6 +139,29 @@ mod tests {
         let beta = 0.25;
         assert!((a - 0.3 / (beta + 0.75 * 0.3)).abs() < 1e-9);
         assert!((act.steady_state(0.3) - 0.3 / (beta + 0.75 * 0.3)).abs() < 1e-15);
+    }
+
+    /// ∂ȧ/∂u against central differences of `derivative` in u. ȧ is linear in u between
+    /// the clamps, so the difference is exact up to round-off: ȧ ~ 1e2 1/s, ε ≈ 2e-16, h = 1e-6
+    /// gives |error| ≲ 1e2 · 2e-16 / 1e-6 = 2e-8; 1e-6 relative to ∂ȧ/∂u ≥ 25 1/s is ample
+    /// while a wrong coefficient (β instead of 1 − β, or τ_deact) is off by > 10 %.
+    #[test]
+    fn excitation_derivative_matches_finite_differences() {
+        for act in [Activation::ARM26, Activation::THELEN_2003] {
+            for &u in &[0.01, 0.2, 0.5, 0.93] {
+                for &a in &[0.0, 0.3, 0.77, 1.0] {
+                    let h = 1e-6;
+                    let fd = (act.derivative(u + h, a) - act.derivative(u - h, a)) / (2.0 * h);
+                    let an = act.excitation_derivative(u, a);
+                    assert!((an - fd).abs() <= 1e-6 * an.abs(), "u {u} a {a}: {an} vs {fd}");
+                }
+            }
+            // Clamped: ȧ does not change with u outside (0, 1).
+            for &u in &[-0.3, 0.0, 1.0, 1.4] {
+                assert_eq!(act.excitation_derivative(u, 0.4), 0.0);
+            }
+            assert_eq!(act.derivative(1.0 + 1e-3, 0.4), act.derivative(1.0 + 2e-3, 0.4));
+        }
     }
 
     #[test]

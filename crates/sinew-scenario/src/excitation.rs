@@ -2,6 +2,8 @@
 
 use std::path::PathBuf;
 
+use crate::drive::Motion;
+
 /// A piecewise-linear signal through points `(t[i], u[i])`, held constant
 /// (at the first/last value) outside `[t[0], t[n-1]]`.
 ///
@@ -149,10 +151,68 @@ pub enum Excitation {
         /// The data read.
         table: Table,
     },
+    /// Closed loop: a joint-angle PD "reflex", `u = clamp(base + sign ·
+    /// (kp · (θ_target(t) − q) − kd · q̇), 0, 1)` with `q`, `q̇` the joint's
+    /// coordinate and speed in the state being evaluated. Needs the state:
+    /// see [`Feedback::eval`]; [`Excitation::eval`] gives `base` for it.
+    Feedback(Feedback),
+}
+
+/// A joint-angle PD feedback excitation (a stretch-reflex-like loop):
+///
+/// `u(t, q, q̇) = clamp(base + sign · (kp · (θ_target(t) − q) − kd · q̇), 0, 1)`.
+///
+/// Invariants (checked at load time): `kp`, `kd` finite and ≥ 0, `base` in
+/// [0, 1], `sign` = ±1, the target's parameters finite. The joint name is
+/// checked against the model by the runner (a moving joint, not driven).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Feedback {
+    /// URDF joint name whose coordinate `q` and speed `q̇` are fed back.
+    pub joint: String,
+    /// θ_target(t) \[rad or m\]: a [`Motion`] (a constant target is
+    /// `ConstantVelocity { from: target, rate: 0 }`).
+    pub target: Motion,
+    /// Proportional gain \[1/rad\] (1/m for a prismatic joint), ≥ 0.
+    pub kp: f64,
+    /// Derivative gain \[s/rad\] (s/m), ≥ 0.
+    pub kd: f64,
+    /// Excitation on target at rest, in [0, 1].
+    pub base: f64,
+    /// +1 for a muscle that increases `q` (its excitation rises when `q` is
+    /// below target), −1 for one that decreases it.
+    pub sign: f64,
+}
+
+impl Feedback {
+    /// The unclamped law `base + sign · (kp · (θ_target(t) − q) − kd · q̇)`.
+    pub fn unclamped(&self, t: f64, q: f64, qdot: f64) -> f64 {
+        let (target, _, _) = self.target.eval(t);
+        self.base + self.sign * (self.kp * (target - q) - self.kd * qdot)
+    }
+
+    /// u at time `t` \[s\] with the joint at `q` moving at `qdot`, clamped
+    /// to [0, 1]. NaN in gives NaN out.
+    pub fn eval(&self, t: f64, q: f64, qdot: f64) -> f64 {
+        let u = self.unclamped(t, q, qdot);
+        if u.is_nan() { u } else { u.clamp(0.0, 1.0) }
+    }
+
+    /// `(∂u/∂q, ∂u/∂q̇) = (−sign · kp, −sign · kd)` where the clamp is
+    /// inactive (0 < unclamped u < 1), `(0, 0)` where it is active.
+    pub fn gradient(&self, t: f64, q: f64, qdot: f64) -> (f64, f64) {
+        let u = self.unclamped(t, q, qdot);
+        if u > 0.0 && u < 1.0 {
+            (-self.sign * self.kp, -self.sign * self.kd)
+        } else {
+            (0.0, 0.0)
+        }
+    }
 }
 
 impl Excitation {
     /// Excitation at time `t` \[s\], clamped to [0, 1]. A NaN `t` gives NaN.
+    /// A [`Excitation::Feedback`] needs the joint state: this gives its value
+    /// on target at rest, `base` (use [`Feedback::eval`] with the state).
     pub fn eval(&self, t: f64) -> f64 {
         if t.is_nan() {
             return f64::NAN;
@@ -178,15 +238,27 @@ impl Excitation {
                 frequency,
                 phase,
             } => offset + amplitude * (2.0 * std::f64::consts::PI * frequency * t + phase).sin(),
+            Self::Feedback(f) => f.base,
         };
         u.clamp(0.0, 1.0)
     }
 
+    /// The feedback law, for [`Excitation::Feedback`].
+    pub fn feedback(&self) -> Option<&Feedback> {
+        match self {
+            Self::Feedback(f) => Some(f),
+            _ => None,
+        }
+    }
+
     /// Times at which `eval` jumps (a step's `start` and finite `end` when
     /// `value ≠ base`). An adaptive integrator should stop and restart there.
-    /// Tables are continuous and give none.
+    /// Tables are continuous and give none. A feedback excitation gives its
+    /// target motion's ([`Motion::discontinuities`]); the clamp's kinks are
+    /// not restarts.
     pub fn discontinuities(&self) -> Vec<f64> {
         match self {
+            Self::Feedback(f) => f.target.discontinuities(),
             Self::Step {
                 value,
                 start,

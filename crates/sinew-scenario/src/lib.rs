@@ -30,7 +30,7 @@ use serde::Deserialize;
 pub use drive::{Drive, Motion, SplineEnds, SplineTable};
 pub use error::ScenarioError;
 use excitation::fmt_num;
-pub use excitation::{Excitation, Table, TableError};
+pub use excitation::{Excitation, Feedback, Table, TableError};
 use locate::Locator;
 
 /// Default number of strain-profile stations along each flexible link.
@@ -294,7 +294,9 @@ impl Scenario {
         self.excitations.get(muscle)
     }
 
-    /// u(t) of `muscle`: its excitation's value, 0 for an unlisted muscle.
+    /// u(t) of `muscle`: its excitation's value, 0 for an unlisted muscle
+    /// (`base` for a feedback excitation, whose value needs the joint state:
+    /// [`Feedback::eval`]).
     pub fn excitation_at(&self, muscle: &str, t: f64) -> f64 {
         self.excitation(muscle).map_or(0.0, |e| e.eval(t))
     }
@@ -335,8 +337,9 @@ impl Scenario {
     }
 
     /// Every joint name used (in `initial_state.joints`,
-    /// `extra_joint_torques` and `drives`), with its field path and line.
-    /// Each must be a moving (non-fixed) joint of the model.
+    /// `extra_joint_torques`, `drives` and, last, the `joint` of feedback
+    /// excitations), with its field path and line. Each must be a moving
+    /// (non-fixed) joint of the model.
     pub fn joint_references(&self) -> Vec<NameRef> {
         let mut v = Vec::new();
         for name in self.initial_state.joints.keys() {
@@ -347,6 +350,17 @@ impl Scenario {
         }
         for d in &self.drives {
             v.push(self.name_ref(NameKind::Joint, &d.joint, "drives"));
+        }
+        for (muscle, e) in &self.excitations {
+            if let Excitation::Feedback(fb) = e {
+                let field = format!("excitations.{muscle}.feedback.joint");
+                v.push(NameRef {
+                    kind: NameKind::Joint,
+                    name: fb.joint.clone(),
+                    line: self.locate(&field),
+                    field,
+                });
+            }
         }
         v
     }
@@ -730,6 +744,18 @@ impl Checker {
             let motion = self.motion(&format!("drives.{joint}"), d)?;
             drives.push(Drive { joint, motion });
         }
+        // Feedback on a prescribed joint would read a state the drive overrides.
+        for (muscle, e) in &excitations {
+            if let Excitation::Feedback(fb) = e
+                && drives.iter().any(|d| d.joint == fb.joint)
+            {
+                return Err(self.invalid(
+                    &format!("excitations.{muscle}.feedback.joint"),
+                    "a joint that is not driven (feedback on a joint prescribed by `drives` has no effect)",
+                    format!("`{}`, driven by drives.{}", fb.joint, fb.joint),
+                ));
+            }
+        }
 
         let env_spec = raw.environment.unwrap_or_default();
         let environment = env_spec.compile().map_err(|e| match e {
@@ -925,6 +951,46 @@ impl Checker {
         })
     }
 
+    /// A feedback excitation at `base` (`excitations.<muscle>.feedback`).
+    fn feedback(&self, base: &str, raw: raw::RawFeedback) -> Result<Feedback, ScenarioError> {
+        let f = |k: &str| format!("{base}.{k}");
+        if raw.joint.trim().is_empty() {
+            return Err(self.invalid(&f("joint"), "the name of a moving joint", "an empty string"));
+        }
+        let target = match raw.target {
+            raw::RawTarget::Number(x) => Motion::ConstantVelocity {
+                from: self.finite(&f("target"), x)?,
+                rate: 0.0,
+            },
+            raw::RawTarget::Motion(m) => self.motion(&f("target"), m)?,
+        };
+        let gain = |k: &str, x: f64, unit: &str| {
+            if x.is_finite() && x >= 0.0 {
+                Ok(x)
+            } else {
+                Err(self.invalid(&f(k), format!("a gain ≥ 0 [{unit}] (finite)"), fmt_num(x)))
+            }
+        };
+        let kp = gain("kp", raw.kp, "1/rad, or 1/m for a prismatic joint")?;
+        let kd = gain("kd", raw.kd, "s/rad, or s/m for a prismatic joint")?;
+        let base_level = self.unit(&f("base"), raw.base, "an excitation")?;
+        if !(raw.sign == 1.0 || raw.sign == -1.0) {
+            return Err(self.invalid(
+                &f("sign"),
+                "1 (the muscle increases the joint coordinate) or -1 (it decreases it)",
+                fmt_num(raw.sign),
+            ));
+        }
+        Ok(Feedback {
+            joint: raw.joint,
+            target,
+            kp,
+            kd,
+            base: base_level,
+            sign: raw.sign,
+        })
+    }
+
     fn excitation(&self, base: &str, raw: raw::RawExcitation) -> Result<Excitation, ScenarioError> {
         let given: Vec<&str> = [
             ("constant", raw.constant.is_some()),
@@ -932,6 +998,7 @@ impl Checker {
             ("table", raw.table.is_some()),
             ("sine", raw.sine.is_some()),
             ("csv", raw.csv.is_some()),
+            ("feedback", raw.feedback.is_some()),
         ]
         .into_iter()
         .filter_map(|(k, present)| present.then_some(k))
@@ -944,7 +1011,7 @@ impl Checker {
             };
             return Err(self.invalid(
                 base,
-                "exactly one excitation kind (constant, step, table, sine or csv)",
+                "exactly one excitation kind (constant, step, table, sine, csv or feedback)",
                 found,
             ));
         }
@@ -1016,6 +1083,9 @@ impl Checker {
                 frequency,
                 phase,
             });
+        }
+        if let Some(fb) = raw.feedback {
+            return Ok(Excitation::Feedback(self.feedback(&format!("{base}.feedback"), fb)?));
         }
         let Some(c) = raw.csv else {
             // Unreachable: exactly one kind is present.

@@ -118,7 +118,7 @@ pub(crate) struct RawMuscleInit {
 #[derive(Debug, Deserialize)]
 #[serde(
     deny_unknown_fields,
-    expecting = "an excitation mapping with one of constant, step, table, sine, csv"
+    expecting = "an excitation mapping with one of constant, step, table, sine, csv, feedback"
 )]
 pub(crate) struct RawExcitation {
     #[serde(default)]
@@ -131,6 +131,61 @@ pub(crate) struct RawExcitation {
     pub sine: Option<RawSine>,
     #[serde(default)]
     pub csv: Option<RawCsv>,
+    #[serde(default)]
+    pub feedback: Option<RawFeedback>,
+}
+
+/// `feedback: { joint, target, kp, kd, base, sign }` (values range-checked later).
+#[derive(Debug, Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a feedback mapping { joint, target, kp, kd, base, sign }"
+)]
+pub(crate) struct RawFeedback {
+    pub joint: String,
+    pub target: RawTarget,
+    pub kp: f64,
+    #[serde(default)]
+    pub kd: f64,
+    #[serde(default)]
+    pub base: f64,
+    pub sign: f64,
+}
+
+/// A feedback target: a number, or a drive-style motion mapping
+/// `{ kind: min_jerk, from, to, start, end }`.
+#[derive(Debug)]
+pub(crate) enum RawTarget {
+    Number(f64),
+    Motion(RawDrive),
+}
+
+impl<'de> Deserialize<'de> for RawTarget {
+    fn deserialize<D: de::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = RawTarget;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str(
+                    "a target angle [rad] or a motion mapping such as \
+                     { kind: min_jerk, from, to, start, end }",
+                )
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<RawTarget, E> {
+                Ok(RawTarget::Number(v))
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<RawTarget, E> {
+                Ok(RawTarget::Number(v as f64))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<RawTarget, E> {
+                Ok(RawTarget::Number(v as f64))
+            }
+            fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<RawTarget, A::Error> {
+                RawDrive::deserialize(de::value::MapAccessDeserializer::new(map)).map(RawTarget::Motion)
+            }
+        }
+        d.deserialize_any(V)
+    }
 }
 
 #[derive(Debug, Deserialize)]

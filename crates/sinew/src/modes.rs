@@ -57,10 +57,19 @@ pub fn scenario_configuration(path: &Path, scenario: &Scenario, model: &Model) -
         joint_torques,
         driven,
         description: format!("scenario `{}` at t = 0 ({})", scenario.name, path.display()),
-        omitted: if scenario.environment.is_empty() {
-            Vec::new()
-        } else {
-            vec!["the scenario's environment (contact objects) is not part of the linearization: contact forces are left out".into()]
+        omitted: {
+            let mut v: Vec<String> = Vec::new();
+            if !scenario.environment.is_empty() {
+                v.push("the scenario's environment (contact objects) is not part of the linearization: contact forces are left out".into());
+            }
+            let feedback: Vec<&str> = scenario.excitations.iter().filter(|(_, e)| e.feedback().is_some()).map(|(m, _)| m.as_str()).collect();
+            if !feedback.is_empty() {
+                v.push(format!(
+                    "the feedback excitations ({}) are not part of the linearization: their activations are held at the initial state's values (the feedback evaluated there), the loops' gains kp, kd are left out",
+                    feedback.join(", ")
+                ));
+            }
+            v
         },
     })
 }

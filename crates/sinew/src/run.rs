@@ -17,7 +17,7 @@ use serde::Serialize;
 use sinew_dynamics::{Dynamics, Inputs, Prescribed};
 use sinew_integrate::{IntegrateError, Method, OdeSystem, RhsError, SolverOptions, Stats, Tolerances};
 use sinew_model::Model;
-use sinew_scenario::{Excitation, Scenario};
+use sinew_scenario::{Excitation, Feedback, Scenario};
 
 use crate::files::FileSink;
 use crate::output;
@@ -174,18 +174,63 @@ impl RunReport {
     }
 }
 
+/// One muscle's excitation bound to the model.
+#[derive(Debug, Clone)]
+enum BoundExcitation {
+    /// A function of time.
+    Open(Excitation),
+    /// Joint-angle feedback on coordinate `coord`.
+    Feedback { law: Feedback, coord: usize },
+}
+
+impl BoundExcitation {
+    fn discontinuities(&self) -> Vec<f64> {
+        match self {
+            Self::Open(e) => e.discontinuities(),
+            Self::Feedback { law, .. } => law.target.discontinuities(),
+        }
+    }
+}
+
 /// The scenario bound to its model: excitation per model muscle, extra
 /// torques per joint coordinate, prescribed motions per driven coordinate.
+#[derive(Debug, Clone)]
 struct Drive {
-    excitations: Vec<Option<Excitation>>,
+    excitations: Vec<Option<BoundExcitation>>,
     joint_torques: Vec<f64>,
     motions: Vec<(usize, sinew_scenario::Motion)>,
 }
 
 impl Drive {
-    fn excitations_at(&self, t: f64, out: &mut [f64]) {
+    /// Every muscle's excitation at `t` in the state `y = [q, q̇, …]` (`n` coordinates):
+    /// a feedback excitation reads its joint's `q`, `q̇` from `y`.
+    fn excitations_at(&self, t: f64, n: usize, y: &[f64], out: &mut [f64]) {
         for (o, e) in out.iter_mut().zip(&self.excitations) {
-            *o = e.as_ref().map_or(0.0, |e| e.eval(t));
+            *o = match e {
+                None => 0.0,
+                Some(BoundExcitation::Open(e)) => e.eval(t),
+                Some(BoundExcitation::Feedback { law, coord }) => law.eval(t, y[*coord], y[n + *coord]),
+            };
+        }
+    }
+    /// Adds the feedback loops' own terms to the column-major Jacobian `jac` (`ns × ns`) at
+    /// `(t, y)` with the excitations `exc` there: `∂ȧ_i/∂(q_c, q̇_c) = (∂ȧ_i/∂u_i) ∂u_i/∂(q_c, q̇_c)`
+    /// on the activation row `2n + 3i` of each feedback muscle `i` on coordinate `c` (zero
+    /// where the law's clamp is active). [`Dynamics::stiff_jacobian`] holds the excitations
+    /// fixed, so these are the only terms it lacks.
+    fn add_feedback_jacobian(&self, model: &Model, t: f64, y: &[f64], exc: &[f64], jac: &mut [f64]) {
+        let n = model.n_coords;
+        let ns = model.n_states();
+        for (i, e) in self.excitations.iter().enumerate() {
+            let Some(BoundExcitation::Feedback { law, coord }) = e else { continue };
+            let (dq, dqd) = law.gradient(t, y[*coord], y[n + *coord]);
+            if dq == 0.0 && dqd == 0.0 {
+                continue;
+            }
+            let row = 2 * n + 3 * i;
+            let dadu = model.muscles[i].mtu.activation.excitation_derivative(exc[i], y[row]);
+            jac[row + *coord * ns] += dadu * dq;
+            jac[row + (n + *coord) * ns] += dadu * dqd;
         }
     }
     fn prescribed_at(&self, t: f64, out: &mut Vec<Prescribed>) {
@@ -205,37 +250,95 @@ impl Drive {
     }
 }
 
-/// The coupled equations as an ODE for the integrator.
-struct System<'m> {
+/// The coupled equations as an ODE for the integrator. `D` is the bound scenario, borrowed
+/// by the runner (`&Drive`) or owned ([`ScenarioOde`]).
+struct System<'m, D: std::borrow::Borrow<Drive>> {
     dynamics: Dynamics<'m>,
-    drive: &'m Drive,
+    drive: D,
     exc: Vec<f64>,
     prescribed: Vec<Prescribed>,
 }
 
-impl System<'_> {
-    /// The scenario's excitations and prescribed motions at `t`, into the scratch buffers.
-    fn set_inputs(&mut self, t: f64) {
-        self.drive.excitations_at(t, &mut self.exc);
-        self.drive.prescribed_at(t, &mut self.prescribed);
+impl<D: std::borrow::Borrow<Drive>> System<'_, D> {
+    /// The scenario's excitations (feedback ones from `y`) and prescribed motions at `t`,
+    /// into the scratch buffers.
+    fn set_inputs(&mut self, t: f64, y: &[f64]) {
+        let n = self.dynamics.model().n_coords;
+        self.drive.borrow().excitations_at(t, n, y, &mut self.exc);
+        self.drive.borrow().prescribed_at(t, &mut self.prescribed);
     }
 }
 
-impl OdeSystem for System<'_> {
+impl<D: std::borrow::Borrow<Drive>> OdeSystem for System<'_, D> {
     fn dim(&self) -> usize {
         self.dynamics.model().n_states()
     }
     fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), RhsError> {
-        self.set_inputs(t);
-        let inputs = Inputs { excitations: &self.exc, joint_torques: &self.drive.joint_torques, prescribed: &self.prescribed };
+        self.set_inputs(t, y);
+        let drive = self.drive.borrow();
+        let inputs = Inputs { excitations: &self.exc, joint_torques: &drive.joint_torques, prescribed: &self.prescribed };
         self.dynamics.derivatives(y, inputs, dydt).map_err(|e| RhsError::new(rhs_failure(&e)))
     }
-    /// [`Dynamics::stiff_jacobian`]; where it fails (a state outside a muscle's domain) the
-    /// integrator's finite differences take over and report the failure through `rhs`.
+    /// [`Dynamics::stiff_jacobian`] plus the feedback loops' terms
+    /// (`Drive::add_feedback_jacobian`); where it fails (a state outside a muscle's domain)
+    /// the integrator's finite differences take over and report the failure through `rhs`.
     fn jacobian(&mut self, t: f64, y: &[f64], jac: &mut [f64]) -> Result<bool, RhsError> {
-        self.set_inputs(t);
-        let inputs = Inputs { excitations: &self.exc, joint_torques: &self.drive.joint_torques, prescribed: &self.prescribed };
-        Ok(self.dynamics.stiff_jacobian(y, inputs, jac).unwrap_or(false))
+        self.set_inputs(t, y);
+        let drive = self.drive.borrow();
+        let inputs = Inputs { excitations: &self.exc, joint_torques: &drive.joint_torques, prescribed: &self.prescribed };
+        let ok = self.dynamics.stiff_jacobian(y, inputs, jac).unwrap_or(false);
+        if ok {
+            drive.add_feedback_jacobian(self.dynamics.model(), t, y, &self.exc, jac);
+        }
+        Ok(ok)
+    }
+}
+
+/// A scenario's equations bound to its model, as `sinew run` integrates them: the
+/// right-hand side and the model Newton Jacobian (`integrator.jacobian: model`) with the
+/// scenario's excitations (feedback ones read from the state), extra torques and drives.
+/// For tests and tools that probe the ODE itself.
+pub struct ScenarioOde<'m> {
+    system: System<'m, Drive>,
+    y0: Vec<f64>,
+}
+
+impl<'m> ScenarioOde<'m> {
+    /// Binds `scenario` to `model` (name checks, initial state as [`initial_configuration`]).
+    pub fn new(path: &Path, scenario: &Scenario, model: &'m Model) -> anyhow::Result<Self> {
+        let (drive, y0) = bind(path, scenario, model)?;
+        let dynamics = if scenario.environment.is_empty() {
+            Dynamics::new(model)
+        } else {
+            Dynamics::with_environment(model, scenario.environment.clone())
+                .with_context(|| format!("{}: environment: the contact world could not be built", path.display()))?
+        };
+        let exc = vec![0.0; model.muscles.len()];
+        Ok(Self { system: System { dynamics, drive, exc, prescribed: Vec::new() }, y0 })
+    }
+    /// The state at t = 0, as the run starts.
+    pub fn initial_state(&self) -> &[f64] {
+        &self.y0
+    }
+    /// The number of state components.
+    pub fn dim(&self) -> usize {
+        self.system.dim()
+    }
+    /// `dy/dt` at `(t, y)`.
+    pub fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) -> anyhow::Result<()> {
+        self.system.rhs(t, y, dydt).map_err(|e| anyhow::anyhow!("rhs at t = {t}: {}", e.message))
+    }
+    /// The model Newton Jacobian at `(t, y)`, column-major (`dim²`); `false` where the
+    /// model declines (an active contact) and the integrator would difference `rhs`.
+    pub fn jacobian(&mut self, t: f64, y: &[f64], jac: &mut [f64]) -> anyhow::Result<bool> {
+        self.system.jacobian(t, y, jac).map_err(|e| anyhow::anyhow!("jacobian at t = {t}: {}", e.message))
+    }
+    /// Every muscle's excitation at `(t, y)` (model muscle order), as the rhs uses it.
+    pub fn excitations(&self, t: f64, y: &[f64]) -> Vec<f64> {
+        let model = self.system.dynamics.model();
+        let mut out = vec![0.0; model.muscles.len()];
+        self.system.drive.excitations_at(t, model.n_coords, y, &mut out);
+        out
     }
 }
 
@@ -337,7 +440,23 @@ fn bind(path: &Path, scenario: &Scenario, model: &Model) -> anyhow::Result<(Driv
         let i = model
             .muscle_id(name)
             .ok_or_else(|| unknown("muscle", format!("excitations.{name}"), name, muscle_names()))?;
-        excitations[i] = Some(e.clone());
+        excitations[i] = Some(match e {
+            Excitation::Feedback(law) => {
+                let field = format!("excitations.{name}.feedback.joint");
+                let j = model.joint_id(&law.joint).ok_or_else(|| unknown("moving joint", field.clone(), &law.joint, joint_names()))?;
+                let Some(coord) = model.joints[j].coord else {
+                    let line = scenario.locate(&field).map(|l| format!(":{l}")).unwrap_or_default();
+                    anyhow::bail!(
+                        "{}{line}: {field}: expected a moving joint with a coordinate to feed back (one of: {}), found `{}`, a fixed joint",
+                        path.display(),
+                        joint_names().join(", "),
+                        law.joint
+                    );
+                };
+                BoundExcitation::Feedback { law: law.clone(), coord }
+            }
+            other => BoundExcitation::Open(other.clone()),
+        });
     }
     let mut joint_torques = vec![0.0; model.n_joint_coords];
     for (name, t) in &scenario.extra_joint_torques {
@@ -371,9 +490,11 @@ fn bind(path: &Path, scenario: &Scenario, model: &Model) -> anyhow::Result<(Driv
     }
     let drive = Drive { excitations, joint_torques, motions };
     // Default initial activation: the steady state (eq. 1.1) of the excitation
-    // just before the run starts, so a step switched on at t = 0 starts from rest.
+    // just before the run starts, so a step switched on at t = 0 starts from rest;
+    // feedback excitations at the initial joint coordinates and speeds.
     let mut exc0 = vec![0.0; model.muscles.len()];
-    drive.excitations_at(-1e-9, &mut exc0);
+    let qu: Vec<f64> = q.iter().chain(&u).copied().collect();
+    drive.excitations_at(-1e-9, model.n_coords, &qu, &mut exc0);
     let mut act = Vec::with_capacity(model.muscles.len());
     for (i, m) in model.muscles.iter().enumerate() {
         act.push(m.mtu.activation.steady_state(exc0[i]));
@@ -508,7 +629,7 @@ pub fn run_with_sink(
         .excitations
         .iter()
         .flatten()
-        .flat_map(|e| e.discontinuities())
+        .flat_map(BoundExcitation::discontinuities)
         .chain(drive.motions.iter().flat_map(|(_, m)| m.discontinuities()))
         .filter(|&t| t > 0.0 && t < scenario.duration)
         .collect();
@@ -531,12 +652,13 @@ pub fn run_with_sink(
     let mut yo = y0.clone();
     let mut prescribed = Vec::new();
     let mut emit = |k: usize, t: f64, y: &[f64]| -> anyhow::Result<()> {
-        drive.excitations_at(t, &mut exc);
         drive.prescribed_at(t, &mut prescribed);
         // Driven coordinates are reported at their prescribed values.
         yo.copy_from_slice(y);
         drive.apply_to(t, model.n_coords, &mut yo);
         let y = &yo[..];
+        // Feedback excitations at the state reported.
+        drive.excitations_at(t, model.n_coords, y, &mut exc);
         builder.build(t, y, &exc, &drive.joint_torques, &prescribed)?;
         events.observe(t, &builder.probe.ws.contacts);
         files.row(&builder.row)?;
