@@ -15,7 +15,7 @@ duration: 1.2                 # s
 output_interval: 0.002        # s
 strain_profile_interval: 0.05 # s
 initial_state:
-  flex: static                # bones start statically deflected under gravity, muscles and load
+  flex: quasi_static          # bones start deflected under gravity, muscles, load and the free elbow's initial acceleration (no start-up ringing)
   joints:
     elbow: { q: 1.1, s: 0.0 } # rad, on target
 payloads:

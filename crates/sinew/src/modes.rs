@@ -46,7 +46,8 @@ pub fn default_configuration(model: &Model) -> anyhow::Result<Configuration> {
 
 /// The initial state (t = 0) of a scenario as `sinew run` builds it: joint
 /// coordinates and speeds from `initial_state`, overridden by the drives at
-/// t = 0, flex undeformed, activations the steady state of the excitation just
+/// t = 0, flex as `initial_state.flex` says (undeformed, `static` or `quasi_static`),
+/// activations the steady state of the excitation just
 /// before t = 0 unless `initial_state.muscles` gives them, every fiber in
 /// static equilibrium; plus the scenario's extra joint torques and driven
 /// coordinates (the runner's own binding, `run::initial_configuration`).
