@@ -13,7 +13,7 @@ duration: 1.2                 # s
 output_interval: 0.002        # s
 strain_profile_interval: 0.05 # s
 initial_state:
-  flex: quasi_static          # bones start deflected under gravity, muscles, load and the free elbow's initial acceleration (no start-up ringing)
+  flex: static                # bones start statically deflected under gravity, muscles and load
   joints:
     elbow: { q: 1.0, s: 0.0 } # rad, forearm forward, holding the load
 payloads:
