@@ -79,57 +79,23 @@ pub enum LinearizeError {
 /// The static deflection of every flexible link with the joints held at
 /// their coordinates in `y0`: the flex coordinates that solve
 /// `f_flex(q, u = 0) = 0` (elastic forces balance gravity, muscle and
-/// external loads; Kane's equations of the flex speeds at rest), by Newton's
-/// method on the finite-difference stiffness `K = −∂f/∂q` of [`linearize_with`],
-/// with each muscle's fiber re-equilibrated at the deflected path length.
-/// Returns `y0` with the flex coordinates and muscle states replaced; speeds
-/// are kept.
+/// external loads; Kane's equations of the flex speeds at rest), by
+/// [`flex_newton`] with each muscle's fiber re-equilibrated at the deflected
+/// path length. Returns `y0` with the flex coordinates and muscle states
+/// replaced; speeds are kept.
 pub fn static_flex(model: &Model, y0: &[f64], inputs: Inputs<'_>) -> Result<Vec<f64>, LinearizeError> {
     let n = model.n_coords;
-    let nj = model.n_joint_coords;
     if y0.len() != model.n_states() {
         return Err(LinearizeError::StateLength { expected: model.n_states(), found: y0.len() });
     }
-    if n == nj {
+    if n == model.n_joint_coords {
         return Ok(y0.to_vec());
     }
-    let locked: Vec<usize> = (0..nj).collect();
+    let q = flex_newton(model, y0, inputs, &vec![0.0; n], FlexBalance::Forces)?;
     let activations: Vec<f64> = (0..model.muscles.len()).map(|i| y0[2 * n + 3 * i]).collect();
-    let zero = vec![0.0; n];
-    let mut q = y0[..n].to_vec();
-    let mut worst = f64::INFINITY;
-    let scales = crate::characteristic_scales(model);
-    let mut dynamics = Dynamics::new(model);
-    // Chord iterations: the stiffness is refreshed every few steps. The fibers
-    // are re-equilibrated at every step (their series compliance is not in K,
-    // which holds the muscle states), so convergence is linear, not quadratic.
-    let mut lin: Option<Linearization> = None;
-    const MAX_ITER: usize = 400;
-    for it in 0..MAX_ITER {
-        let y = crate::initial_state(model, &q, &zero, &activations)?;
-        if it % 10 == 0 {
-            lin = Some(linearize_with(model, &y, &locked, inputs)?);
-        }
-        let Some(l) = lin.as_ref() else { break };
-        let (_, f) = dynamics.mass_and_forcing(&y, inputs)?;
-        let r = DVector::from_iterator(l.free.len(), l.free.iter().map(|&c| f[c]));
-        worst = r.iter().zip(l.residual_tolerance.iter()).map(|(r, t)| r.abs() / t.max(f64::MIN_POSITIVE)).fold(0.0, f64::max);
-        if worst <= 1.0 {
-            let mut out = crate::initial_state(model, &q, &y0[n..2 * n], &activations)?;
-            out[n..2 * n].copy_from_slice(&y0[n..2 * n]);
-            return Ok(out);
-        }
-        let Some(dq) = l.stiffness.clone().lu().solve(&r) else {
-            return Err(LinearizeError::NoStaticSolution { iterations: it + 1, residual: worst, tolerance: 1.0 });
-        };
-        for (a, &c) in l.free.iter().enumerate() {
-            q[c] += dq[a];
-            if !q[c].is_finite() || dq[a].abs() > 1e3 * scales[c].max(1e-3) {
-                return Err(LinearizeError::NoStaticSolution { iterations: it + 1, residual: worst, tolerance: 1.0 });
-            }
-        }
-    }
-    Err(LinearizeError::NoStaticSolution { iterations: MAX_ITER, residual: worst, tolerance: 1.0 })
+    let mut out = crate::initial_state(model, &q, &y0[n..2 * n], &activations)?;
+    out[n..2 * n].copy_from_slice(&y0[n..2 * n]);
+    Ok(out)
 }
 
 /// The quasi-static deflection of every flexible link with the joints free: the flex
@@ -145,11 +111,8 @@ pub fn static_flex(model: &Model, y0: &[f64], inputs: Inputs<'_>) -> Result<Vec<
 /// at rest, and the bones follow the motion from the first step. With the joints in
 /// equilibrium (and `u = 0`) it is [`static_flex`]'s state.
 ///
-/// Solved by Newton's method on the flex accelerations (chord iterations, the Jacobian
-/// `∂u̇_flex/∂q_flex` by forward differences of [`Dynamics::derivatives`], refreshed every
-/// 4 iterations), each muscle's fiber re-equilibrated at the deflected path length, until
-/// every update is below `1e-10` of its coordinate's [`crate::characteristic_scales`]
-/// value. Returns `y0` with the flex coordinates and muscle states replaced, flex speeds 0.
+/// Solved by [`flex_newton`], each muscle's fiber re-equilibrated at the deflected path
+/// length. Returns `y0` with the flex coordinates and muscle states replaced, flex speeds 0.
 pub fn quasi_static_flex(model: &Model, y0: &[f64], inputs: Inputs<'_>) -> Result<Vec<f64>, LinearizeError> {
     let n = model.n_coords;
     let nj = model.n_joint_coords;
@@ -159,84 +122,113 @@ pub fn quasi_static_flex(model: &Model, y0: &[f64], inputs: Inputs<'_>) -> Resul
     if n == nj {
         return Ok(y0.to_vec());
     }
-    let nf = n - nj;
-    let activations: Vec<f64> = (0..model.muscles.len()).map(|i| y0[2 * n + 3 * i]).collect();
     let mut u = y0[n..2 * n].to_vec();
     u[nj..].iter_mut().for_each(|v| *v = 0.0);
+    let q = flex_newton(model, y0, inputs, &u, FlexBalance::Accelerations)?;
+    let activations: Vec<f64> = (0..model.muscles.len()).map(|i| y0[2 * n + 3 * i]).collect();
+    let mut out = crate::initial_state(model, &q, &u, &activations)?;
+    out[n..2 * n].copy_from_slice(&u);
+    Ok(out)
+}
+
+/// What [`flex_newton`] drives to zero.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum FlexBalance {
+    /// The flex rows of the generalized forces `f` of `M u̇ = f` (joints held).
+    Forces,
+    /// The flex accelerations `u̇_flex` (joints free).
+    Accelerations,
+}
+
+/// Newton's method for the flex coordinates `q_flex` at which the flex rows of `balance`
+/// vanish, at the joint coordinates of `y0`, speeds `u`, `y0`'s activations, each fiber
+/// re-equilibrated at the deflected path length ([`crate::initial_state`]). The Jacobian
+/// `∂r/∂q_flex` is by forward differences through that re-equilibration (step `1e-7` of each
+/// coordinate's [`crate::characteristic_scales`] value): the fibers' series compliance
+/// softens the tendons' pull on the bones, and a Jacobian that holds the fibers is too stiff
+/// for the iteration to converge. The factorisation is kept while each step contracts the
+/// residual at least 2× (measured in displacement units, `r_i / J_ii` per scale); a step
+/// that does not reduce it is halved (at most 10 times). Converged when every update is below
+/// `1e-10` of its coordinate's scale (at most 100 iterations, else
+/// [`LinearizeError::NoStaticSolution`]). Returns `q` (all coordinates).
+fn flex_newton(model: &Model, y0: &[f64], inputs: Inputs<'_>, u: &[f64], balance: FlexBalance) -> Result<Vec<f64>, LinearizeError> {
+    let n = model.n_coords;
+    let nj = model.n_joint_coords;
+    let nf = n - nj;
+    let activations: Vec<f64> = (0..model.muscles.len()).map(|i| y0[2 * n + 3 * i]).collect();
     let scales = crate::characteristic_scales(model);
     let mut dynamics = Dynamics::new(model);
     let mut dydt = vec![0.0; model.n_states()];
-    let mut flex_acc = |q: &[f64], dynamics: &mut Dynamics<'_>| -> Result<(Vec<f64>, DVector<f64>), LinearizeError> {
-        let y = crate::initial_state(model, q, &u, &activations)?;
-        dynamics.derivatives(&y, inputs, &mut dydt)?;
-        Ok((y, DVector::from_column_slice(&dydt[n + nj..2 * n])))
-    };
-    // Residuals are weighed by each flex coordinate's acceleration scale (its
-    // characteristic deflection times its frequency squared).
-    let weight: Vec<f64> = (nj..n).map(|c| scales[c] / (scales[n + c] * scales[n + c])).collect();
-    let norm = |r: &DVector<f64>| r.iter().zip(&weight).map(|(r, w)| (r * w).abs()).fold(0.0, f64::max);
-    let dim = model.n_states();
-    let mut scratch = vec![0.0; dim];
-    // ∂u̇_flex/∂q_flex by forward differences of the flex accelerations (the model's stiff
-    // Jacobian is no substitute here: it leaves out the fibers' series compliance and the
-    // geometric stiffness, and chord iterations on it stall).
-    let mut jacobian = |q: &[f64], r: &DVector<f64>, dynamics: &mut Dynamics<'_>| -> Result<DMatrix<f64>, LinearizeError> {
-        let mut j = DMatrix::zeros(nf, nf);
-        let mut qp = q.to_vec();
-        for a in 0..nf {
-            let c = nj + a;
-            qp[c] = q[c] + 1e-7 * scales[c];
-            let h = qp[c] - q[c];
-            let y = crate::initial_state(model, &qp, &u, &activations)?;
-            dynamics.derivatives(&y, inputs, &mut scratch)?;
-            for k in 0..nf {
-                j[(k, a)] = (scratch[n + nj + k] - r[k]) / h;
+    let mut residual = |q: &[f64], dynamics: &mut Dynamics<'_>| -> Result<DVector<f64>, LinearizeError> {
+        let y = crate::initial_state(model, q, u, &activations)?;
+        Ok(match balance {
+            FlexBalance::Forces => {
+                let (_, f) = dynamics.mass_and_forcing(&y, inputs)?;
+                DVector::from_column_slice(&f.as_slice()[nj..n])
             }
-            qp[c] = q[c];
-        }
-        Ok(j)
+            FlexBalance::Accelerations => {
+                dynamics.derivatives(&y, inputs, &mut dydt)?;
+                DVector::from_column_slice(&dydt[n + nj..2 * n])
+            }
+        })
     };
     let mut q = y0[..n].to_vec();
+    let mut r = residual(&q, &mut dynamics)?;
+    // Residual in displacement units: r_i / J_ii, per characteristic scale.
+    let mut weight: Vec<f64> = Vec::new();
+    let norm = |r: &DVector<f64>, w: &[f64]| r.iter().zip(w).map(|(r, w)| (r * w).abs()).fold(0.0, f64::max);
     const MAX_ITER: usize = 100;
     let mut worst = f64::INFINITY;
-    let (_, mut r) = flex_acc(&q, &mut dynamics)?;
-    let mut lu = None;
+    let mut lu: Option<nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>> = None;
+    let fail = |it: usize, residual: f64| LinearizeError::NoStaticSolution { iterations: it, residual, tolerance: 1e-10 };
     for it in 0..MAX_ITER {
         let lu_now = match lu.take() {
             Some(lu) => lu,
-            None => jacobian(&q, &r, &mut dynamics)?.lu(),
+            None => {
+                let mut j = DMatrix::zeros(nf, nf);
+                let mut qp = q.clone();
+                for a in 0..nf {
+                    let c = nj + a;
+                    qp[c] = q[c] + 1e-7 * scales[c];
+                    let h = qp[c] - q[c];
+                    let rp = residual(&qp, &mut dynamics)?;
+                    j.set_column(a, &((rp - &r) / h));
+                    qp[c] = q[c];
+                }
+                if weight.is_empty() {
+                    weight = (0..nf).map(|a| 1.0 / (j[(a, a)].abs().max(f64::MIN_POSITIVE) * scales[nj + a])).collect();
+                }
+                j.lu()
+            }
         };
-        let Some(dq) = lu_now.solve(&r) else {
-            return Err(LinearizeError::NoStaticSolution { iterations: it + 1, residual: norm(&r), tolerance: 1e-10 });
-        };
-        // Chord step, halved until the weighted residual does not grow.
-        let r0 = norm(&r);
+        let Some(dq) = lu_now.solve(&r) else { return Err(fail(it + 1, norm(&r, &weight))) };
+        let r0 = norm(&r, &weight);
         let mut step = 1.0;
         let (qn, rn) = loop {
             let mut qn = q.clone();
             for a in 0..nf {
                 qn[nj + a] -= step * dq[a];
             }
-            let (_, rn) = flex_acc(&qn, &mut dynamics)?;
-            if norm(&rn) <= r0 || step < 1e-3 {
+            let rn = residual(&qn, &mut dynamics)?;
+            if norm(&rn, &weight) <= r0 || step < 1e-3 {
                 break (qn, rn);
             }
             step *= 0.5;
         };
         worst = (0..nf).map(|a| (step * dq[a]).abs() / scales[nj + a]).fold(0.0, f64::max);
-        // Keep the factorisation while it contracts the residual at least 2×.
-        if step == 1.0 && norm(&rn) <= 0.5 * r0 {
+        if (0..nf).any(|a| !qn[nj + a].is_finite()) || worst > 1e3 {
+            return Err(fail(it + 1, worst));
+        }
+        if step == 1.0 && norm(&rn, &weight) <= 0.5 * r0 {
             lu = Some(lu_now);
         }
         q = qn;
         r = rn;
         if worst <= 1e-10 {
-            let mut out = crate::initial_state(model, &q, &u, &activations)?;
-            out[n..2 * n].copy_from_slice(&u);
-            return Ok(out);
+            return Ok(q);
         }
     }
-    Err(LinearizeError::NoStaticSolution { iterations: MAX_ITER, residual: worst, tolerance: 1e-10 })
+    Err(fail(MAX_ITER, worst))
 }
 
 /// The linearized equations `M δq̈ + C δq̇ + K δq = r` in the free coordinates.
