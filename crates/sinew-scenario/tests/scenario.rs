@@ -533,7 +533,7 @@ fn unknown_flex_init() {
         "    elbow: { q: 0.5, s: 0.0 }\n  flex: bent",
     ));
     assert!(matches!(e, ScenarioError::UnknownVariant { .. }), "{e:?}");
-    check(&e, 7, "initial_state.flex", "`zero` or `static`", "`bent`");
+    check(&e, 7, "initial_state.flex", "one of `zero`, `static`, `quasi_static`", "`bent`");
 }
 
 #[test]
