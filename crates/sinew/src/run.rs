@@ -308,12 +308,7 @@ impl<'m> ScenarioOde<'m> {
     /// Binds `scenario` to `model` (name checks, initial state as [`initial_configuration`]).
     pub fn new(path: &Path, scenario: &Scenario, model: &'m Model) -> anyhow::Result<Self> {
         let (drive, y0) = bind(path, scenario, model)?;
-        let dynamics = if scenario.environment.is_empty() {
-            Dynamics::new(model)
-        } else {
-            Dynamics::with_environment(model, scenario.environment.clone())
-                .with_context(|| format!("{}: environment: the contact world could not be built", path.display()))?
-        };
+        let dynamics = scenario_dynamics(path, scenario, model)?;
         let exc = vec![0.0; model.muscles.len()];
         Ok(Self { system: System { dynamics, drive, exc, prescribed: Vec::new() }, y0 })
     }
@@ -525,18 +520,23 @@ fn bind(path: &Path, scenario: &Scenario, model: &Model) -> anyhow::Result<(Driv
     Ok((drive, y0))
 }
 
+/// The dynamics of `model` with the scenario's environment (contact world) when it has one.
+fn scenario_dynamics<'m>(path: &Path, scenario: &Scenario, model: &'m Model) -> anyhow::Result<Dynamics<'m>> {
+    if scenario.environment.is_empty() {
+        Ok(Dynamics::new(model))
+    } else {
+        Dynamics::with_environment(model, scenario.environment.clone())
+            .with_context(|| format!("{}: environment: the contact world could not be built", path.display()))
+    }
+}
+
 /// Cost of one evaluation of the ODE right-hand side (all stages of
 /// `Dynamics::derivatives`, with the scenario's excitations and drives) at the
 /// scenario's initial state, on this thread: the minimum over `batches` batches
 /// of `n` evaluations, per evaluation [s]. For `sinew bench --rhs-cost`.
 pub fn rhs_cost(path: &Path, scenario: &Scenario, model: &Model, n: usize, batches: usize) -> anyhow::Result<f64> {
     let (drive, y0) = bind(path, scenario, model)?;
-    let dynamics = if scenario.environment.is_empty() {
-        Dynamics::new(model)
-    } else {
-        Dynamics::with_environment(model, scenario.environment.clone())
-            .with_context(|| format!("{}: environment: the contact world could not be built", path.display()))?
-    };
+    let dynamics = scenario_dynamics(path, scenario, model)?;
     let mut system = System { dynamics, drive: &drive, exc: vec![0.0; model.muscles.len()], prescribed: Vec::new() };
     let mut dydt = vec![0.0; y0.len()];
     // Alternate with a copy whose coordinates are one ulp off, so that every call is a full
@@ -577,14 +577,7 @@ pub fn run_with_sink(
 ) -> anyhow::Result<RunReport> {
     let (drive, y0) = bind(path, scenario, model)?;
     let out = &options.out_dir;
-    let new_dynamics = || -> anyhow::Result<Dynamics<'_>> {
-        if scenario.environment.is_empty() {
-            Ok(Dynamics::new(model))
-        } else {
-            Dynamics::with_environment(model, scenario.environment.clone())
-                .with_context(|| format!("{}: environment: the contact world could not be built", path.display()))
-        }
-    };
+    let new_dynamics = || scenario_dynamics(path, scenario, model);
     let probe = new_dynamics()?;
     let shape_names = probe.contact_set().map(|c| c.shape_names.clone()).unwrap_or_default();
     let object_names = probe.contact_set().map(|c| c.object_names.clone()).unwrap_or_default();
