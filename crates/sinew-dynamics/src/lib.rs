@@ -1548,29 +1548,66 @@ pub fn muscle_lengths(model: &Model, q: &[f64]) -> Vec<f64> {
 /// initial activations; each muscle fiber starts in static equilibrium
 /// (`ẋ = 0`, tendon force = fiber force along the tendon) at its length.
 pub fn initial_state(model: &Model, q: &[f64], u: &[f64], activations: &[f64]) -> Result<Vec<f64>, DynamicsError> {
-    let n = model.n_coords;
-    if q.len() != n || u.len() != n || activations.len() != model.muscles.len() {
-        return Err(DynamicsError::StateLength { expected: n, found: q.len() });
+    FiberEquilibria::new(model).state(q, u, activations)
+}
+
+/// [`initial_state`] evaluated again and again at nearby configurations (the Newton
+/// iterations and finite differences of the initial flex solvers in [`linearize`]): one
+/// kinematics workspace for the path lengths, and from the second call on each fiber is
+/// warm-started at its previous equilibrium
+/// ([`sinew_muscle::Musculotendon::equilibrium_state_near`], ~10 evaluations of the force
+/// balance instead of a scan of up to 512). The first call is [`initial_state`] bitwise; later
+/// ones agree with it to round-off.
+pub(crate) struct FiberEquilibria<'a> {
+    model: &'a Model,
+    dynamics: Dynamics<'a>,
+    zero_u: Vec<f64>,
+    /// Each muscle's projected fiber length at the previous call [m].
+    hints: Vec<Option<f64>>,
+}
+
+impl<'a> FiberEquilibria<'a> {
+    pub(crate) fn new(model: &'a Model) -> Self {
+        FiberEquilibria {
+            model,
+            dynamics: Dynamics::new(model),
+            zero_u: vec![0.0; model.n_coords],
+            hints: vec![None; model.muscles.len()],
+        }
     }
-    let mut y = Vec::with_capacity(model.n_states());
-    y.extend_from_slice(q);
-    y.extend_from_slice(u);
-    // All lengths in one kinematics pass (geometric paths need the frames).
-    let lengths = muscle_lengths(model, q);
-    for (i, mu) in model.muscles.iter().enumerate() {
-        let l_mt = lengths[i];
-        let s = match mu.mtu.equilibrium_state(activations[i], l_mt) {
-            Ok(s) => s,
-            // A slack musculotendon has no unique equilibrium: start with the
-            // tendon just at slack length and the fiber taking up the rest.
-            Err(sinew_muscle::MuscleError::NoEquilibrium { .. }) if l_mt > mu.mtu.tendon.slack_length => {
-                [activations[i], l_mt - mu.mtu.tendon.slack_length, 0.0]
-            }
-            Err(source) => return Err(DynamicsError::Muscle { name: mu.name.clone(), source }),
-        };
-        y.extend_from_slice(&s);
+
+    /// The state `[q, u, muscle states]` (see [`initial_state`]).
+    pub(crate) fn state(&mut self, q: &[f64], u: &[f64], activations: &[f64]) -> Result<Vec<f64>, DynamicsError> {
+        let model = self.model;
+        let n = model.n_coords;
+        if q.len() != n || u.len() != n || activations.len() != model.muscles.len() {
+            return Err(DynamicsError::StateLength { expected: n, found: q.len() });
+        }
+        let mut y = Vec::with_capacity(model.n_states());
+        y.extend_from_slice(q);
+        y.extend_from_slice(u);
+        // All lengths in one kinematics pass (geometric paths need the frames).
+        self.dynamics.fwd_kinematics(q, &self.zero_u);
+        for (i, mu) in model.muscles.iter().enumerate() {
+            let l_mt = self.dynamics.path_length(i, q);
+            let found = match self.hints[i] {
+                Some(h) => mu.mtu.equilibrium_state_near(activations[i], l_mt, h),
+                None => mu.mtu.equilibrium_state(activations[i], l_mt),
+            };
+            let s = match found {
+                Ok(s) => s,
+                // A slack musculotendon has no unique equilibrium: start with the
+                // tendon just at slack length and the fiber taking up the rest.
+                Err(sinew_muscle::MuscleError::NoEquilibrium { .. }) if l_mt > mu.mtu.tendon.slack_length => {
+                    [activations[i], l_mt - mu.mtu.tendon.slack_length, 0.0]
+                }
+                Err(source) => return Err(DynamicsError::Muscle { name: mu.name.clone(), source }),
+            };
+            self.hints[i] = Some(s[1]);
+            y.extend_from_slice(&s);
+        }
+        Ok(y)
     }
-    Ok(y)
 }
 
 /// Natural frequencies [rad/s] and mode shapes of the flexible links with

@@ -367,36 +367,16 @@ impl Musculotendon {
     /// Errors: non-finite or out-of-range inputs; [`MuscleError::NoEquilibrium`] when
     /// `l_mt ≤ l_ts` or the tendon cannot balance the fiber (g ≤ 0 near `x = 0`).
     pub fn equilibrium_state(&self, activation: f64, l_mt: f64) -> Result<[f64; 3], MuscleError> {
-        finite("activation", activation)?;
-        if !(0.0..=1.0).contains(&activation) {
-            return Err(MuscleError::OutOfRange {
-                parameter: "activation",
-                expected: "in [0, 1]",
-                found: activation,
-            });
-        }
-        positive("musculotendon_length", l_mt)?;
-        let no_eq = |reason| MuscleError::NoEquilibrium {
-            activation,
-            musculotendon_length: l_mt,
-            reason,
-        };
-        if l_mt <= self.tendon.slack_length {
-            return Err(no_eq(
-                "musculotendon length is not longer than the tendon slack length",
-            ));
-        }
-        let g = |x: f64| {
-            let (l_m, cos_a) = self.fiber_geometry(x);
-            let (f_act, f_pe, _) = self.fiber_forces(activation, l_m, 0.0);
-            self.tendon.force(l_mt - x) - (f_act + f_pe) * cos_a
-        };
+        self.check_equilibrium_inputs(activation, l_mt)?;
+        let g = |x: f64| self.force_balance(activation, l_mt, x);
         let n = 512;
         let x_min = l_mt * 1e-9;
         let mut lo = x_min;
         let mut g_lo = g(lo);
         if g_lo.is_nan() || g_lo <= 0.0 {
-            return Err(no_eq(
+            return Err(no_equilibrium(
+                activation,
+                l_mt,
                 "fiber force exceeds tendon force even at the shortest fiber",
             ));
         }
@@ -411,7 +391,7 @@ impl Musculotendon {
             lo = x;
             g_lo = gx;
         }
-        let mut hi = hi.ok_or_else(|| no_eq("no sign change of the force balance found"))?;
+        let mut hi = hi.ok_or_else(|| no_equilibrium(activation, l_mt, "no sign change of the force balance found"))?;
         debug_assert!(g_lo > 0.0);
         for _ in 0..200 {
             let mid = 0.5 * (lo + hi);
@@ -425,6 +405,146 @@ impl Musculotendon {
             }
         }
         Ok([activation, 0.5 * (lo + hi), 0.0])
+    }
+
+    /// [`Musculotendon::equilibrium_state`] warm-started at a projected fiber length `hint`
+    /// \[m\] (a nearby equilibrium, e.g. the fiber's state before a small change of `l_mt`):
+    /// the `+ → −` sign change of the same force balance `g(x)` nearest `hint`, bracketed by
+    /// steps from `hint` of `10⁻⁶ l_mt`, doubling, then refined by the Illinois variant of
+    /// regula falsi (Dahlquist & Björck, *Numerical Methods*, 1974, §6.2) with a bisection
+    /// whenever a step fails to halve the bracket, to round-off (the bracket is then two
+    /// adjacent floats; like the cold scan, `g = 0` counts as the upper end, so where `g`
+    /// vanishes on an interval, a slack tendon and fiber, both find its lower end). About ten
+    /// evaluations of `g` for a hint within
+    /// `10⁻⁴ l_mt`, against up to 512 + 55 for the cold scan.
+    ///
+    /// The bracket is a stable equilibrium (`g` falls through zero) like the cold scan's; it is
+    /// the same one whenever no other equilibrium lies between it and `hint`. The result agrees
+    /// with the cold scan's to round-off, not bitwise. Falls back to the cold scan if `hint` is
+    /// not in `(0, l_mt)` or the bracket search leaves that interval.
+    pub fn equilibrium_state_near(&self, activation: f64, l_mt: f64, hint: f64) -> Result<[f64; 3], MuscleError> {
+        self.check_equilibrium_inputs(activation, l_mt)?;
+        let x_min = l_mt * 1e-9;
+        if !(hint > x_min && hint < l_mt) {
+            return self.equilibrium_state(activation, l_mt);
+        }
+        let g = |x: f64| self.force_balance(activation, l_mt, x);
+        let g_hint = g(hint);
+        if g_hint.is_nan() {
+            return self.equilibrium_state(activation, l_mt);
+        }
+        // Bracket [lo, hi] with g(lo) > 0 ≥ g(hi).
+        let (mut lo, mut g_lo, mut hi, mut g_hi);
+        let mut step = 1e-6 * l_mt;
+        if g_hint > 0.0 {
+            (lo, g_lo) = (hint, g_hint);
+            loop {
+                let x = lo + step;
+                if x >= l_mt {
+                    return self.equilibrium_state(activation, l_mt);
+                }
+                let gx = g(x);
+                if gx.is_nan() {
+                    return self.equilibrium_state(activation, l_mt);
+                }
+                if gx <= 0.0 {
+                    (hi, g_hi) = (x, gx);
+                    break;
+                }
+                (lo, g_lo) = (x, gx);
+                step *= 2.0;
+            }
+        } else {
+            (hi, g_hi) = (hint, g_hint);
+            loop {
+                let x = hi - step;
+                if x <= x_min {
+                    return self.equilibrium_state(activation, l_mt);
+                }
+                let gx = g(x);
+                if gx.is_nan() {
+                    return self.equilibrium_state(activation, l_mt);
+                }
+                if gx > 0.0 {
+                    (lo, g_lo) = (x, gx);
+                    break;
+                }
+                (hi, g_hi) = (x, gx);
+                step *= 2.0;
+            }
+        }
+        // Illinois: the false-position point, halving the retained end's value when the
+        // same end is kept twice; bisect when the bracket did not halve.
+        let mut kept = 0i8; // +1: lo kept last, −1: hi kept last
+        for _ in 0..200 {
+            let width = hi - lo;
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            // g(hi) = 0 (a slack tendon and fiber: g vanishes on a whole interval, whose lower
+            // end the cold scan finds) leaves only bisection.
+            let mut x = if g_hi == 0.0 { mid } else { hi - g_hi * (hi - lo) / (g_hi - g_lo) };
+            if !(x > lo && x < hi) {
+                x = mid;
+            }
+            let gx = g(x);
+            if gx > 0.0 {
+                (lo, g_lo) = (x, gx);
+                if kept == -1 {
+                    g_hi *= 0.5;
+                }
+                kept = -1;
+            } else {
+                (hi, g_hi) = (x, gx);
+                if kept == 1 {
+                    g_lo *= 0.5;
+                }
+                kept = 1;
+            }
+            if hi - lo > 0.5 * width {
+                let mid = 0.5 * (lo + hi);
+                if mid <= lo || mid >= hi {
+                    break;
+                }
+                let gm = g(mid);
+                if gm > 0.0 {
+                    (lo, g_lo) = (mid, gm);
+                } else {
+                    (hi, g_hi) = (mid, gm);
+                }
+                kept = 0;
+            }
+        }
+        Ok([activation, 0.5 * (lo + hi), 0.0])
+    }
+
+    /// The static force balance along the tendon at projected fiber length `x`:
+    /// `g(x) = F_t(l_mt − x) − (a F_o f_l f_v(0) + F_pe) cos α`.
+    fn force_balance(&self, activation: f64, l_mt: f64, x: f64) -> f64 {
+        let (l_m, cos_a) = self.fiber_geometry(x);
+        let (f_act, f_pe, _) = self.fiber_forces(activation, l_m, 0.0);
+        self.tendon.force(l_mt - x) - (f_act + f_pe) * cos_a
+    }
+
+    fn check_equilibrium_inputs(&self, activation: f64, l_mt: f64) -> Result<(), MuscleError> {
+        finite("activation", activation)?;
+        if !(0.0..=1.0).contains(&activation) {
+            return Err(MuscleError::OutOfRange {
+                parameter: "activation",
+                expected: "in [0, 1]",
+                found: activation,
+            });
+        }
+        positive("musculotendon_length", l_mt)?;
+        if l_mt <= self.tendon.slack_length {
+            return Err(no_equilibrium(
+                activation,
+                l_mt,
+                "musculotendon length is not longer than the tendon slack length",
+            ));
+        }
+        Ok(())
     }
 
     /// Elastic energies `(U_t, U_pe)` \[J\] at state `[a, x, ẋ]` and length `l_mt` \[m\]:
@@ -445,6 +565,10 @@ impl Musculotendon {
     pub fn kinetic_energy(&self, state: [f64; 3]) -> f64 {
         0.5 * self.mass * state[2] * state[2]
     }
+}
+
+fn no_equilibrium(activation: f64, musculotendon_length: f64, reason: &'static str) -> MuscleError {
+    MuscleError::NoEquilibrium { activation, musculotendon_length, reason }
 }
 
 #[cfg(test)]
@@ -531,6 +655,52 @@ mod tests {
             assert!(out.tendon_force > 0.0);
         }
         assert!(m.equilibrium_state(f64::NAN, 0.3).is_err());
+    }
+
+    /// The warm start finds the cold scan's equilibrium to round-off from hints on either side
+    /// of it (1e-9 … 1e-2 of l_mt away) and from the equilibrium of a nearby length (the
+    /// re-equilibration after a small path change), and falls back to the cold scan, bitwise,
+    /// for a hint outside (0, l_mt). Tolerance: the bisection and the Illinois iteration both
+    /// end with a bracket of adjacent floats around the sign change of g, and g is flat over a
+    /// few ulps of x near it (its round-off ~1e-13 F_o against a slope ~k_t), so the two agree
+    /// to within a few ulps: 1e-14 relative.
+    #[test]
+    fn warm_started_equilibrium_matches_the_cold_scan() {
+        let b = Musculotendon::thelen2003(
+            &ThelenMuscleSpec::arm26(624.3, 0.1157, 0.2723, 0.0).unwrap(),
+        )
+        .unwrap();
+        for m in [trilong(), b] {
+            for (a, l_mt) in [(0.0, 0.30), (0.7, 0.29), (0.0, 0.40), (0.2, 0.39), (0.7, 0.41), (1.0, 0.43), (0.05, 0.42)] {
+                let cold = m.equilibrium_state(a, l_mt).unwrap();
+                let x = cold[1];
+                for d in [1e-9, 1e-6, 1e-4, 1e-2] {
+                    for sgn in [-1.0, 1.0] {
+                        let hint = x + sgn * d * l_mt;
+                        let warm = m.equilibrium_state_near(a, l_mt, hint).unwrap();
+                        assert!(
+                            (warm[1] - x).abs() <= 1e-14 * x,
+                            "a={a} l_mt={l_mt} hint {hint}: {} vs {x}",
+                            warm[1]
+                        );
+                        assert_eq!((warm[0], warm[2]), (a, 0.0));
+                    }
+                }
+                let near = m.equilibrium_state(a, l_mt * (1.0 + 1e-4)).unwrap()[1];
+                let warm = m.equilibrium_state_near(a, l_mt, near).unwrap();
+                assert!((warm[1] - x).abs() <= 1e-14 * x, "{} vs {x}", warm[1]);
+                for hint in [-1.0, 0.0, l_mt, 2.0 * l_mt, f64::NAN] {
+                    let fb = m.equilibrium_state_near(a, l_mt, hint).unwrap();
+                    assert_eq!(fb[1].to_bits(), x.to_bits());
+                }
+            }
+        }
+        let m = trilong();
+        assert!(matches!(
+            m.equilibrium_state_near(0.5, 0.1, 0.05),
+            Err(MuscleError::NoEquilibrium { .. })
+        ));
+        assert!(m.equilibrium_state_near(f64::NAN, 0.3, 0.1).is_err());
     }
 
     /// Power balance with a = 0, B_m = 0: the rate of ½Mẋ² + U_t + U_pe along the flow,
