@@ -546,6 +546,25 @@ fn rotate_about(
     }
 }
 
+/// Pose of the section at station `x` of flexible link `f` at coordinates `q`, in the
+/// link's body frame: the deformed axis point `(x + u_a − s) e_a + w e_b + v e_n` and the
+/// section rotation `R_s = Rot(e_n, w') Rot(−e_b, v') Rot(e_a, φ)`
+/// (`sinew_model::FlexibleLink`), computed by the same [`section_point`] and
+/// [`section_rotation`] as the dynamics' kinematics. For drawing and post-processing: it
+/// builds the model's kinematic constants on every call.
+pub fn section_pose(model: &Model, f: usize, x: f64, q: &[f64]) -> (Vector3<f64>, Matrix3<f64>) {
+    let kc = KinConsts::new(model);
+    let u = vec![0.0; model.n_coords];
+    let mut sh = Shortening::new(model);
+    sh.update(model, &kc, q, &u);
+    let sc = StationConsts::new(model, f, x);
+    let mut parts = Vec::new();
+    let sp = section_point(model, &sc, q, &u, &sh, &mut parts);
+    let mut r = SectionRotation { rot: Matrix3::identity(), omega: Vector3::zeros(), alpha_rem: Vector3::zeros() };
+    section_rotation(model, &sc, q, &u, &mut r, &mut parts, true);
+    (sp.pos, r.rot)
+}
+
 /// Model-derived constants of the kinematics: the station of every joint
 /// whose parent is a flexible link (`None` otherwise), by joint index, the
 /// coordinates every body depends on and the element blocks of the slope

@@ -37,7 +37,7 @@ use nalgebra::{DMatrix, DVector, DVectorView, Dim, Dyn, Matrix, Matrix3xX, VecSt
 use sinew_model::Model;
 use sinew_muscle::MuscleOutputs;
 
-pub use kinematics::{FrameKin, KinConsts, StationConsts};
+pub use kinematics::{FrameKin, KinConsts, StationConsts, section_pose};
 use kinematics::{col, copy_small, zero_small};
 use nalgebra::Matrix3;
 use sinew_model::BodyId;

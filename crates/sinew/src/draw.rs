@@ -33,11 +33,11 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::Once;
 
-use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+use nalgebra::{Matrix3, Vector3};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::{FontStyle, register_font};
-use sinew_dynamics::{Dynamics, StationConsts};
+use sinew_dynamics::{Dynamics, section_pose};
 use sinew_model::{JointKind, Model, Shape};
 
 /// Size of the PNG, px.
@@ -241,49 +241,6 @@ pub struct Scene {
     pub muscles: Vec<(String, Vec<Vector3<f64>>)>,
     /// Muscles given by moment-arm polynomials (no geometry).
     pub polynomial_muscles: Vec<String>,
-}
-
-/// Pose of the section at station `x` of flexible link `f`, in its carrier's
-/// body frame: the deformed axis point `(x + u_a − s) e_a + w e_b + v e_n` and
-/// the section rotation `R_s = Rot(e_n, w') Rot(−e_b, v') Rot(e_a, φ)`
-/// (`sinew_model::FlexibleLink`). This mirrors the dynamics' crate-private
-/// `kinematics::section_point` / `apply_section` position part, using the
-/// same public station constants; `tests` check it against the dynamics
-/// (tip-body frames and via-point anchors on bent links).
-pub fn section_pose(model: &Model, f: usize, x: f64, q: &[f64]) -> (Vector3<f64>, Matrix3<f64>) {
-    let link = &model.flexible[f];
-    let sc = StationConsts::new(model, f, x);
-    let (ea, eb, en) = (link.axis.into_inner(), link.bending.into_inner(), link.normal());
-    let o = link.coord_offset;
-    let nb = link.beam.n_dof();
-    let mut pos = sc.x * ea;
-    let mut rot = Matrix3::identity();
-    for p in 0..link.bending_planes {
-        let (dir, raxis) = if p == 0 { (eb, en) } else { (en, -eb) };
-        let b = o + link.bending_offset(p);
-        let (mut w, mut slope) = (0.0, 0.0);
-        for e in sc.bend.entries() {
-            w += e.n * q[b + e.dof];
-            slope += e.dn * q[b + e.dof];
-        }
-        pos += w * dir;
-        if link.geometric_stiffening {
-            // Shortening of the bent axis, ½ qᵀ G(x) q, G(x) = ∫₀ˣ N'N'ᵀ.
-            let (g, qs) = (link.beam.slope_gram(sc.x), nalgebra::DVectorView::from_slice(&q[b..b + nb], nb));
-            pos -= 0.5 * qs.dot(&(g * qs)) * ea;
-        }
-        rot *= Rotation3::from_axis_angle(&Unit::new_normalize(raxis), slope).into_inner();
-    }
-    if let Some(a) = link.axial_offset() {
-        for e in sc.lin.entries() {
-            pos += e.n * q[o + a + e.dof] * ea;
-        }
-    }
-    if let Some(t) = link.torsion_offset() {
-        let phi: f64 = sc.lin.entries().iter().map(|e| e.n * q[o + t + e.dof]).sum();
-        rot *= Rotation3::from_axis_angle(&link.axis, phi).into_inner();
-    }
-    (pos, rot)
 }
 
 /// World pose of a point's carrier frame: rigid body frame, or the section at
