@@ -1,6 +1,6 @@
 //! Closed-loop (feedback) excitation of a muscle, end to end: a joint-angle PD
-//! loop `u = clamp(base + sign · (kp · (θ_target − q) − kd · q̇), 0, 1)` evaluated
-//! inside the ODE right-hand side.
+//! loop `u = clamp(base + sign · (kp · (θ_target − q) + kd · (θ̇_target − q̇)), 0, 1)`
+//! evaluated inside the ODE right-hand side (θ̇_target = 0 for a constant target).
 //!
 //! Independent checks:
 //! - the model Newton Jacobian's activation rows in the fed-back joint's q and q̇
@@ -17,8 +17,11 @@
 //! - runs are bitwise reproducible;
 //! - names the model lacks (or a fixed joint) are errors naming the field.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
+use common::Series;
 use sinew::run::{RunOptions, ScenarioOde, run_loaded};
 
 fn root() -> PathBuf {
@@ -34,24 +37,6 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(format!("{name}.yaml"));
     std::fs::write(&p, text).unwrap();
     p
-}
-
-struct Series {
-    header: Vec<String>,
-    rows: Vec<Vec<f64>>,
-}
-
-impl Series {
-    fn read(path: &Path) -> Series {
-        let mut r = csv::Reader::from_path(path).expect("timeseries.csv");
-        let header = r.headers().unwrap().iter().map(String::from).collect();
-        let rows = r.records().map(|rec| rec.unwrap().iter().map(|v| v.parse::<f64>().unwrap()).collect()).collect();
-        Series { header, rows }
-    }
-    fn col(&self, name: &str) -> Vec<f64> {
-        let i = self.header.iter().position(|h| h == name).unwrap_or_else(|| panic!("no column {name}"));
-        self.rows.iter().map(|r| r[i]).collect()
-    }
 }
 
 // ---------------------------------------------------------------- 1. Jacobian
@@ -320,7 +305,8 @@ fn modes_warn_that_feedback_is_left_out() {
 // ---------------------------------------------------------------- 4. moving targets
 
 /// A minimum-jerk target 0.6 → 1.0 rad over [0.1, 0.7] s (kp = 4): the elbow follows it
-/// (the written excitation is the law with θ_target(t) in closed form, Flash & Hogan), and
+/// (the written excitation is the law with θ_target(t) and θ̇_target(t) in closed form,
+/// Flash & Hogan), and
 /// ends at the proportional offset from the final target as in the fixed-target test
 /// (6 s: the lightly damped ≈ 2 Hz swing the fast movement excites needs ~5 s to decay
 /// below |q̇| < 1e-4 rad/s).
@@ -346,15 +332,19 @@ fn feedback_tracks_a_min_jerk_target() {
         let x = ((t - 0.1) / 0.6).clamp(0.0, 1.0);
         0.6 + (TARGET - 0.6) * x * x * x * (10.0 - 15.0 * x + 6.0 * x * x)
     };
+    let target_rate = |t: f64| {
+        let x = ((t - 0.1) / 0.6).clamp(0.0, 1.0);
+        (TARGET - 0.6) / 0.6 * 30.0 * x * x * (1.0 - x) * (1.0 - x)
+    };
     let mut worst: f64 = 0.0;
     for k in 0..t.len() {
-        let want = (BASE + kp * (target(t[k]) - q[k]) - KD * s[k]).clamp(0.0, 1.0);
+        let want = (BASE + kp * (target(t[k]) - q[k]) + KD * (target_rate(t[k]) - s[k])).clamp(0.0, 1.0);
         assert!((u[k] - want).abs() < 1e-12, "row {k}: u {} vs law {want}", u[k]);
         worst = worst.max((q[k] - target(t[k])).abs());
     }
     eprintln!("largest |q − θ_target| = {worst:.4} rad");
     // Starting 0.05 rad below a target 0.4 rad away; the proportional offset (≈ 0.035 rad
-    // at the end) and the lag of a loop damped on q̇ (not on q̇ − θ̇_target) add to it.
+    // at the end) adds to it.
     assert!(worst < 0.15, "the elbow does not follow the target: {worst}");
     let (qe, se, ue) = (*q.last().unwrap(), *s.last().unwrap(), *u.last().unwrap());
     assert!(se.abs() < 1e-4, "not settled: {se}");
@@ -366,4 +356,52 @@ fn feedback_tracks_a_min_jerk_target() {
     let path = write(dir.path(), "ramp", &ramp);
     let report = sinew::run::run_scenario(&path, &RunOptions { out_dir: dir.path().join("ramp"), plots: false, progress: false }).expect("runs");
     assert_eq!(report.summary.integrator.restarts, 2, "the ramp's θ̈ jumps at 0.1 and 0.2 s");
+}
+
+/// Following a ramp target θ_target = 0.8 + v t (v = 0.1 rad/s, `constant_velocity`) on the
+/// forearm (kp = 4, kd = 0.3), from on track at the ramp's speed, for 4 s; against the
+/// same run under the law damped on −kd · q̇ alone. That law is the speed-error law with
+/// `base` lowered by kd · v (`sign · kd · (v − q̇) − sign · kd · v = −sign · kd · q̇`, exact
+/// while θ̇_target = v), so it is run here as `base: BASE − KD · v`.
+///
+/// In steady tracking (q̇ = v) the speed-error law needs `kp e = u − base` (e = θ_target − q),
+/// the other `kp e − kd v = u − base`: it lags by a further kd v / kp = 7.5e-3 rad, less
+/// the little the load's excitation u(q) changes over that lag: with u' = du/dq, the extra
+/// lag is kd v / (kp + u'). Measured: 7.477e-3 rad (0.997 kd v / kp, u' ≈ 0.01 /rad; lags
+/// 0.0376 and 0.0451 rad at 4 s, q̇ within 4e-4 of v). Checked: the ratio within
+/// [0.9, 1.02] (|u'| < 0.4 /rad, or a q̇ not yet at v), the speed-error law's lag the smaller.
+#[test]
+fn ramp_target_is_followed_without_the_kd_lag() {
+    let (kp, v) = (4.0, 0.1);
+    let scenario = |base: f64| {
+        format!(
+            "model: {}\nduration: 4.0\noutput_interval: 0.01\ninitial_state:\n  joints:\n    elbow: {{ q: 0.77, s: {v} }}\n\
+             excitations:\n  \
+             biceps: {{ feedback: {{ joint: elbow, target: {{ kind: constant_velocity, from: 0.8, rate: {v} }}, kp: {kp}, kd: {KD}, base: {base}, sign: 1 }} }}\n  \
+             brachialis: {{ feedback: {{ joint: elbow, target: {{ kind: constant_velocity, from: 0.8, rate: {v} }}, kp: {kp}, kd: {KD}, base: {base}, sign: 1 }} }}\n\
+             integrator: {{ method: bdf, rtol: 1.0e-6, atol: 1.0e-8 }}\n",
+            forearm_model()
+        )
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let lag = |name: &str, base: f64| -> (f64, f64) {
+        let path = write(dir.path(), name, &scenario(base));
+        let out = dir.path().join(name);
+        sinew::run::run_scenario(&path, &RunOptions { out_dir: out.clone(), plots: false, progress: false }).expect("runs");
+        let series = Series::read(&out.join("timeseries.csv"));
+        let (t, q, s) = (series.col("time"), series.col("elbow.q"), series.col("elbow.s"));
+        let k = t.len() - 1;
+        assert!((t[k] - 4.0).abs() < 1e-12);
+        (0.8 + v * t[k] - q[k], s[k])
+    };
+    let (e_speed, s_speed) = lag("speed_error", BASE);
+    let (e_old, s_old) = lag("speed_only", BASE - KD * v);
+    let extra = KD * v / kp;
+    eprintln!("ramp lag at 4 s: speed-error law {e_speed:.6} rad (q̇ {s_speed:.6}), −kd q̇ law {e_old:.6} rad (q̇ {s_old:.6}); difference {:.6} against kd v / kp = {extra:.6}", e_old - e_speed);
+    for s in [s_speed, s_old] {
+        assert!((s - v).abs() < 1e-3, "not in steady tracking: q̇ = {s}");
+    }
+    assert!(e_speed > 0.0 && e_speed < e_old, "{e_speed} vs {e_old}");
+    let ratio = (e_old - e_speed) / extra;
+    assert!((0.9..=1.02).contains(&ratio), "extra lag {} = {ratio} · kd v / kp", e_old - e_speed);
 }

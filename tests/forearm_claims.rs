@@ -7,30 +7,12 @@
 //! - Active (Figs. 5–7): a maximal 0.25 s step to the agonist; bone strains
 //!   stay below 1 % and are "several orders of magnitude" below tendon strains.
 
-use std::path::{Path, PathBuf};
+mod common;
 
+use std::path::PathBuf;
+
+use common::Series;
 use sinew::run::{RunOptions, run_scenario};
-
-struct Series {
-    header: Vec<String>,
-    rows: Vec<Vec<f64>>,
-}
-
-impl Series {
-    fn read(path: &Path) -> Series {
-        let mut r = csv::Reader::from_path(path).expect("timeseries.csv");
-        let header = r.headers().unwrap().iter().map(String::from).collect();
-        let rows = r
-            .records()
-            .map(|rec| rec.unwrap().iter().map(|v| v.parse::<f64>().unwrap()).collect())
-            .collect();
-        Series { header, rows }
-    }
-    fn col(&self, name: &str) -> Vec<f64> {
-        let i = self.header.iter().position(|h| h == name).unwrap_or_else(|| panic!("no column {name}"));
-        self.rows.iter().map(|r| r[i]).collect()
-    }
-}
 
 fn run(scenario: &str) -> (tempfile::TempDir, Series, serde_json::Value) {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));

@@ -38,16 +38,15 @@
 //! (`n² · dim` flops). On the arm (144 states, 6 joint coordinates): about 15 rhs.
 
 use nalgebra::DMatrix;
+// One-sided differences of the rhs in the joint columns: step `FD_REL · max(|y|, FD_FLOOR)`,
+// the integrator's own finite-difference increment (RADAU5's), defined once there.
+use sinew_integrate::{FD_FLOOR, FD_REL};
 
 use crate::{apply_point_force, limit_force, Dynamics, DynamicsError, Inputs};
 
 /// Relative increment of the central differences of the scalar muscle and joint laws,
 /// `ε^(1/3)` (balances the `h²` truncation against the `ε/h` round-off).
 const CBRT_EPS: f64 = 6.055_454_452_393_343e-6;
-/// One-sided differences of the rhs in the joint columns: step `√ε · max(|y|, √1e-5)`, as
-/// the integrator's own finite differences (`sinew-integrate`, RADAU5's increment).
-const FD_REL: f64 = 1.490_116_119_384_765_6e-8;
-const FD_FLOOR: f64 = 3.162_277_660_168_379_5e-3;
 
 impl Dynamics<'_> {
     /// The stiff part of `∂(dy/dt)/∂y` at `y` (module docs), column-major into

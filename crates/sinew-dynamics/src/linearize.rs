@@ -64,14 +64,26 @@ pub enum LinearizeError {
     /// An evaluation of the equations failed.
     #[error("{0}")]
     Dynamics(#[from] DynamicsError),
-    /// The static-deflection Newton iteration did not converge.
-    #[error("static deflection: Newton's method did not converge in {iterations} iterations (flex residual {residual:.3e} of tolerance {tolerance:.3e}); is the configuration loaded past a buckling or limit point?")]
+    /// The Newton iteration of the initial flex deflection ([`static_flex`] for
+    /// `flex: static`, [`quasi_static_flex`] for `flex: quasi_static`) did not
+    /// converge: it ran out of iterations, diverged (an update above 10³ scales or
+    /// not finite), or met a singular Jacobian.
+    #[error(
+        "initial flex deflection: Newton's method did not converge in {iterations} iterations \
+         (largest update of a flex coordinate {residual:.3e} of its characteristic scale, \
+         converged below {tolerance:.0e}); the loads may be past a buckling or limit point, \
+         or too large for the bones' stiffness: check the loads (gravity, tip bodies, payloads, \
+         excitations at t = 0) and the bones' stiffness, or start undeformed with `flex: zero`"
+    )]
     NoStaticSolution {
-        /// Iterations done.
+        /// Iterations done, the failing one included.
         iterations: usize,
-        /// Largest residual / tolerance ratio reached.
+        /// The largest Newton update of the last iteration, each flex coordinate's
+        /// |Δq| divided by its characteristic scale
+        /// ([`crate::characteristic_scales`]); where the Jacobian was singular, the
+        /// same measure of the diagonal estimate `|r_i / J_ii|` of the update.
         residual: f64,
-        /// Tolerance (1 = the finite-difference noise level).
+        /// The convergence threshold of that ratio (`1e-10`).
         tolerance: f64,
     },
 }
@@ -506,6 +518,18 @@ mod tests {
             steps: vec![1e-5; n],
             speeds_ignored: false,
         }
+    }
+
+    /// The non-convergence message says what its number is (an update per
+    /// coordinate scale, against the 1e-10 threshold), the iterations, and what to try.
+    #[test]
+    fn no_static_solution_message() {
+        let e = LinearizeError::NoStaticSolution { iterations: 100, residual: 3.25e-7, tolerance: 1e-10 };
+        let msg = e.to_string();
+        assert!(msg.starts_with("initial flex deflection: Newton's method did not converge in 100 iterations"), "{msg}");
+        assert!(msg.contains("largest update of a flex coordinate 3.250e-7 of its characteristic scale, converged below 1e-10"), "{msg}");
+        assert!(msg.contains("check the loads") && msg.contains("stiffness") && msg.ends_with("`flex: zero`"), "{msg}");
+        assert!(!msg.contains("residual"), "{msg}");
     }
 
     /// Diagonal system: one oscillating (ω² = 4/2), one neutral, one unstable

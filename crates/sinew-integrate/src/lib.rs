@@ -965,11 +965,17 @@ fn solver_error<E>(t: f64, e: &DiffsolError) -> IntegrateError<E> {
     }
 }
 
-/// Relative finite-difference increment, `sqrt(f64::EPSILON)`.
-const FD_REL: f64 = 1.490_116_119_384_765_6e-8;
-/// Floor on the magnitude a component is perturbed relative to, `sqrt(1e-5)` (as in Hairer &
-/// Wanner's RADAU5: `delta = sqrt(uround * max(1e-5, y^2))`).
-const FD_FLOOR: f64 = 3.162_277_660_168_379_5e-3;
+/// Relative increment of the one-sided finite differences of the Jacobian: component `y_j` is
+/// perturbed by `FD_REL · max(|y_j|, FD_FLOOR)` (module docs, "Jacobian").
+///
+/// `sqrt(f64::EPSILON)`: for a one-sided difference the truncation error grows as `h` and the
+/// round-off as `ε/h`, balanced at `h ≈ √ε` relative. The same step is used by
+/// `sinew-dynamics`' stiff Jacobian for its joint columns, so both difference `f` alike.
+pub const FD_REL: f64 = 1.490_116_119_384_765_6e-8;
+/// Floor on the magnitude a component is perturbed relative to, `sqrt(1e-5)`, so that a
+/// component at or near zero still gets a step above round-off (as in Hairer & Wanner's
+/// RADAU5: `delta = sqrt(uround * max(1e-5, y^2))`). See [`FD_REL`].
+pub const FD_FLOOR: f64 = 3.162_277_660_168_379_5e-3;
 
 /// The system plus everything the diffsol closures need; lives in a RefCell because diffsol's
 /// closures are `Fn`.

@@ -152,15 +152,23 @@ pub enum Excitation {
         table: Table,
     },
     /// Closed loop: a joint-angle PD "reflex", `u = clamp(base + sign ·
-    /// (kp · (θ_target(t) − q) − kd · q̇), 0, 1)` with `q`, `q̇` the joint's
-    /// coordinate and speed in the state being evaluated. Needs the state:
+    /// (kp · (θ_target(t) − q) + kd · (θ̇_target(t) − q̇)), 0, 1)` with `q`, `q̇`
+    /// the joint's coordinate and speed in the state being evaluated. Needs the state:
     /// see [`Feedback::eval`]; [`Excitation::eval`] gives `base` for it.
     Feedback(Feedback),
 }
 
 /// A joint-angle PD feedback excitation (a stretch-reflex-like loop):
 ///
-/// `u(t, q, q̇) = clamp(base + sign · (kp · (θ_target(t) − q) − kd · q̇), 0, 1)`.
+/// `u(t, q, q̇) = clamp(base + sign · (kp · (θ_target(t) − q) + kd · (θ̇_target(t) − q̇)), 0, 1)`.
+///
+/// The derivative term damps the velocity error: `θ̇_target` is the target
+/// motion's own time derivative (the velocity [`Motion::eval`] gives for
+/// kinematic driving), 0 for a constant target, where the law is
+/// `base + sign · (kp · (θ_target − q) − kd · q̇)`. Following a moving target
+/// at its speed (`q̇ = θ̇_target`) then costs no excitation; with `−kd · q̇`
+/// alone a ramp `θ̇_target = v` would be followed with an extra lag of
+/// `kd · v / kp`.
 ///
 /// Invariants (checked at load time): `kp`, `kd` finite and ≥ 0, `base` in
 /// [0, 1], `sign` = ±1, the target's parameters finite. The joint name is
@@ -170,7 +178,8 @@ pub struct Feedback {
     /// URDF joint name whose coordinate `q` and speed `q̇` are fed back.
     pub joint: String,
     /// θ_target(t) \[rad or m\]: a [`Motion`] (a constant target is
-    /// `ConstantVelocity { from: target, rate: 0 }`).
+    /// `ConstantVelocity { from: target, rate: 0 }`), whose velocity
+    /// θ̇_target(t) the derivative term tracks.
     pub target: Motion,
     /// Proportional gain \[1/rad\] (1/m for a prismatic joint), ≥ 0.
     pub kp: f64,
@@ -184,10 +193,12 @@ pub struct Feedback {
 }
 
 impl Feedback {
-    /// The unclamped law `base + sign · (kp · (θ_target(t) − q) − kd · q̇)`.
+    /// The unclamped law `base + sign · (kp · (θ_target(t) − q) + kd · (θ̇_target(t) − q̇))`,
+    /// evaluated as `base + sign · (kp · (θ_target − q) − kd · (q̇ − θ̇_target))`: for a
+    /// constant target (θ̇_target = +0.0) that is bit for bit `… − kd · q̇`.
     pub fn unclamped(&self, t: f64, q: f64, qdot: f64) -> f64 {
-        let (target, _, _) = self.target.eval(t);
-        self.base + self.sign * (self.kp * (target - q) - self.kd * qdot)
+        let (target, target_rate, _) = self.target.eval(t);
+        self.base + self.sign * (self.kp * (target - q) - self.kd * (qdot - target_rate))
     }
 
     /// u at time `t` \[s\] with the joint at `q` moving at `qdot`, clamped

@@ -3,6 +3,8 @@
 //! spline's end conditions and C² continuity, discontinuities, and every
 //! validation error.
 
+mod common;
+
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -65,28 +67,12 @@ fn err(text: &str) -> ScenarioError {
 /// A scenario whose only drive is `j` with the given flow-style body
 /// (the drive's key `j:` is on line 5).
 fn one(body: &str) -> String {
-    format!("model: m.yaml\nduration: 1.0\noutput_interval: 0.01\ndrives:\n  j: {body}\n")
+    common::one("drives", &format!("j: {body}"), "")
 }
 
 /// Checks `scenarios/d.yaml:LINE: FIELD: expected …E…, found …F…`.
 fn check(e: &ScenarioError, line: usize, field: &str, expected: &str, found: &str) {
-    let msg = e.to_string();
-    eprintln!("{msg}");
-    assert_eq!(e.file(), Path::new(NAME), "{msg}");
-    assert_eq!(e.field(), field, "{msg}");
-    assert_eq!(e.line(), Some(line), "{msg}");
-    assert!(
-        msg.starts_with(&format!("{NAME}:{line}: {field}: expected ")),
-        "{msg}"
-    );
-    assert!(
-        e.expected().contains(expected),
-        "expected part lacks `{expected}`: {msg}"
-    );
-    assert!(
-        e.found().contains(found),
-        "found part lacks `{found}`: {msg}"
-    );
+    common::check(NAME, e, line, field, expected, found);
 }
 
 fn close(a: f64, b: f64, tol: f64, what: &str) {

@@ -1,6 +1,8 @@
 //! Tests of the scenario format: the shipped scenarios, every excitation
 //! kind, every error class, CSV excitations.
 
+mod common;
+
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
@@ -47,38 +49,12 @@ fn replace_line(line: usize, with: &str) -> String {
 
 /// Checks the message shape `scenarios/x.yaml:LINE: FIELD: expected E…, found F…`.
 fn check(e: &ScenarioError, line: usize, field: &str, expected: &str, found: &str) {
-    check_parts(e, line, field, expected, found);
-    let msg = e.to_string();
-    let head = format!("{NAME}:{line}: {field}: expected ");
-    assert!(msg.starts_with(&head), "`{msg}` should start with `{head}`");
+    common::check(NAME, e, line, field, expected, found);
 }
 
 /// Like `check`, without the exact message head.
 fn check_parts(e: &ScenarioError, line: usize, field: &str, expected: &str, found: &str) {
-    let msg = e.to_string();
-    eprintln!("{msg}");
-    assert_eq!(e.file(), Path::new(NAME), "{msg}");
-    assert_eq!(e.line(), Some(line), "{msg}");
-    assert_eq!(e.field(), field, "{msg}");
-    assert!(
-        msg.starts_with(&format!("{NAME}:{line}: {field}: ")),
-        "{msg}"
-    );
-    assert!(msg.contains(", found "), "{msg}");
-    assert!(
-        e.expected().contains(expected),
-        "expected part `{}` lacks `{expected}`: {msg}",
-        e.expected()
-    );
-    assert!(
-        e.found().contains(found),
-        "found part `{}` lacks `{found}`: {msg}",
-        e.found()
-    );
-    assert!(
-        msg.contains(&e.expected()) && msg.contains(&e.found()),
-        "{msg}"
-    );
+    common::check_parts(NAME, e, line, field, expected, found);
 }
 
 // ---------------------------------------------------------------------------
