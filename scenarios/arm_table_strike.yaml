@@ -2,7 +2,7 @@
 # From rest with the arm raised forward (shoulder flexion 1.0 rad, elbow 0.9 rad),
 # maximal excitation of the shoulder extensors (posterior deltoid, latissimus)
 # swings the arm down; the hand hits a table whose top is 0.30 m below the
-# shoulder (at t ≈ 0.127 s, peak ≈ 0.9 kN, then a small second bounce). The contact (Hunt–Crossley, docs/contact.md) loads the hand, and
+# shoulder (at t ≈ 0.127 s, peak ≈ 1.0 kN summed over the hand capsule's contact points; it stays on the table until ≈ 0.196 s). The contact (Hunt–Crossley, docs/contact.md) loads the hand, and
 # through the wrist the forearm and humerus bend: contacts.csv has the impact,
 # the strain along both bones shows it. Trunk, shoulder abduction/rotation and
 # pronation are held (driven at rest); shoulder flexion and elbow are free.

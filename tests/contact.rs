@@ -13,9 +13,10 @@
 //!    which is lower than the set e by O(g X/v²) — large for soft contacts;
 //!    a rotating arm, whose penetration rate is all `ω × (p − o)`, rebounds
 //!    with the set e too;
-//! 3. a block on a slope (plane rotated by the object pose's pitch): below
-//!    the friction angle it creeps at the root of `μ(v) = tan θ` (< v_t),
-//!    above it accelerates at `g (sin θ − μ_d cos θ)`;
+//! 3. a block on a slope (plane rotated by the object pose's pitch), a
+//!    sphere (one point) and a box (four corners): below the friction angle
+//!    it creeps at the root of `μ(v) = tan θ` (< v_t), above it accelerates
+//!    at `g (sin θ − μ_d cos θ)`;
 //! 4. a flexible link (2 elements) swinging its tip sphere onto a plane:
 //!    deflection and strain jump at the impact, and with elastic contact
 //!    (c = 0, μ = 0, no beam damping) `energy.total` — including
@@ -24,7 +25,11 @@
 //!    box top give the same motion;
 //! 5. the `sinew` runner: `contacts.csv` and `summary.json` `contacts` hold
 //!    one episode for a single bounce with the peak force of the law at the
-//!    deepest sample.
+//!    deepest sample;
+//! 6. flat contacts through the contact manifold: a box dropped tilted on a
+//!    plane or a table top rests level on its four corners at
+//!    `hz − (W/4k)^{1/n}`, a capsule (the arm's hand) laid along a plane on
+//!    its two ends at `r − (W/2k)^{1/n}`.
 //!
 //! Run with `--nocapture` to see the measured numbers.
 
@@ -327,19 +332,24 @@ fn measured_restitution_matches_the_set_coefficient() {
 
 // ---------------------------------------------------------------- 3. friction on a slope
 
-/// A ball (sphere collision, so one contact point whatever the corner
-/// choice of a box would be) on two prismatic joints: first along the normal
-/// of a plane pitched by θ (a carrier of mass `m_c`), then along the plane's
-/// downhill tangent. Both joint frames are pitched by θ like the plane, so
-/// joint z is the plane normal `(sin θ, 0, cos θ)` and joint x the downhill
-/// direction `(cos θ, 0, −sin θ)`.
-fn slope_block(m: f64, r: f64, m_c: f64, theta: f64) -> Model {
+/// A block on two prismatic joints: first along the normal of a plane
+/// pitched by θ (a carrier of mass `m_c`), then along the plane's downhill
+/// tangent. Both joint frames are pitched by θ like the plane, so joint z is
+/// the plane normal `(sin θ, 0, cos θ)` and joint x the downhill direction
+/// `(cos θ, 0, −sin θ)`. Its collision is a sphere of radius `r` (one contact
+/// point) or, with `box_half = Some(h)`, a box (its bottom face parallel to
+/// the slope: four corner points).
+fn slope_block(m: f64, r: f64, m_c: f64, theta: f64, box_half: Option<Vector3<f64>>) -> Model {
+    let geometry = match box_half {
+        None => format!(r#"<sphere radius="{r}"/>"#),
+        Some(h) => format!(r#"<box size="{} {} {}"/>"#, 2.0 * h.x, 2.0 * h.y, 2.0 * h.z),
+    };
     let urdf = format!(
         r#"<?xml version="1.0"?>
 <robot name="slope_block">
   <link name="ground"/>
   <link name="carrier">{carrier}</link>
-  <link name="block">{block}<collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="{r}"/></geometry></collision></link>
+  <link name="block">{block}<collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry>{geometry}</geometry></collision></link>
   <joint name="normal" type="prismatic"><parent link="ground"/><child link="carrier"/><origin xyz="0 0 0" rpy="0 {theta} 0"/><axis xyz="0 0 1"/><limit lower="-10" upper="10" effort="1" velocity="1"/></joint>
   <joint name="along" type="prismatic"><parent link="carrier"/><child link="block"/><origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="1 0 0"/><limit lower="-10" upper="10" effort="1" velocity="1"/></joint>
 </robot>
@@ -360,26 +370,39 @@ fn creep_root(p: &ContactParams, target: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
+/// The sphere block (one point) and a box block (four corners, each
+/// `F_n/4`: the box cannot rotate, so the corners sink equally). The closed
+/// forms are the same for both: the block translates, so every corner slips
+/// at the same speed v and has the same μ(v), and the total friction is
+/// `μ(v) Σ F_n = μ(v) F_n` however the normal load is shared — creep at the
+/// root of `μ(v) = m g sin θ / F_n`, sliding at `g (sin θ − μ_d cos θ)`.
 #[test]
 fn block_on_slope_creeps_below_friction_angle_and_slides_above() {
     let (m, r, m_c, k, n) = (1.0, 0.05, 1e-6, 1.0e6, 1.5);
     let p = material(k, n, 0.5, 1.0, 0.8, 0.6, 0.01);
+    for (label, box_half, corners) in [("sphere", None, 1usize), ("box", Some(Vector3::new(0.06, 0.04, 0.03)), 4)] {
     for &tan_theta in &[0.5, 1.0] {
         let theta: f64 = f64::atan(tan_theta);
-        let model = slope_block(m, r, m_c, theta);
+        let model = slope_block(m, r, m_c, theta, box_half);
         let slope = plane("slope", [0.0; 3], [0.0, theta, 0.0], p);
-        // The plane presses on the ball with the normal weight of ball and
+        // The plane presses on the block with the normal weight of block and
         // carrier (the carrier moves along the normal only); the downhill
-        // weight is the ball's alone.
+        // weight is the block's alone. Shared equally by the contact points.
         let f_n = (m + m_c) * G * theta.cos();
-        let delta = (f_n / k).powf(1.0 / n);
-        let y0 = state(&[r - delta, 0.0], &[0.0, 0.0]);
+        let delta = (f_n / (corners as f64 * k)).powf(1.0 / n);
+        let half_height = box_half.map_or(r, |h| h.z);
+        let y0 = state(&[half_height - delta, 0.0], &[0.0, 0.0]);
         let t_end = if tan_theta < p.static_friction { 2.0 } else { 1.0 };
         let s = simulate(&model, std::slice::from_ref(&slope), &y0, &grid(t_end, 1e-3), 1e-9, 1e-12, 1e-3);
         let last = s.last().unwrap();
-        let c = &last.contacts[0];
+        let total_fn = |x: &Sample| x.contacts.iter().map(|c| c.normal_force).sum::<f64>();
+        assert_eq!(last.contacts.len(), corners, "{label}: contact points {:?}", last.contacts);
         let normal = Vector3::new(theta.sin(), 0.0, theta.cos());
-        assert!((c.normal - normal).norm() < 1e-12, "normal of the pitched plane {:?}", c.normal);
+        for c in &last.contacts {
+            assert!((c.normal - normal).norm() < 1e-12, "normal of the pitched plane {:?}", c.normal);
+            // Each point carries its share (the box does not rotate): 1e-6 as below.
+            assert!((c.normal_force - f_n / corners as f64).abs() < 1e-6 * f_n, "{label}: point force {} vs {}", c.normal_force, f_n / corners as f64);
+        }
         if tan_theta < p.static_friction {
             // Below the friction angle: the load sits on the rising branch,
             // creep speed = root of μ(v) = m g sin θ / F_n < v_t.
@@ -387,17 +410,17 @@ fn block_on_slope_creeps_below_friction_angle_and_slides_above() {
             let vmax = s.iter().map(|x| x.y[3].abs()).fold(0.0, f64::max);
             let creep = last.y[1] - s[0].y[1];
             println!(
-                "tan θ {tan_theta}: peak slip {vmax:.6e} m/s (v_t {}), creep over 2 s {creep:.6e} m (bound {}), final {:.9e} m/s vs root {v_star:.9e}",
+                "{label}, tan θ {tan_theta}: peak slip {vmax:.6e} m/s (v_t {}), creep over 2 s {creep:.6e} m (bound {}), final {:.9e} m/s vs root {v_star:.9e}",
                 p.transition_velocity,
                 2.0 * p.transition_velocity,
                 last.y[3]
             );
-            assert!(vmax < p.transition_velocity, "slip {vmax} m/s reached v_t");
-            assert!(creep.abs() < p.transition_velocity * 2.0, "crept {creep} m in 2 s");
+            assert!(vmax < p.transition_velocity, "{label}: slip {vmax} m/s reached v_t");
+            assert!(creep.abs() < p.transition_velocity * 2.0, "{label}: crept {creep} m in 2 s");
             // Steady state long before 2 s (slip rate ~ g cos θ (2μ_s−μ_d)/v_t ≈ 900/s):
             // the creep speed is the root of the law, 1e-6 relative (rtol 1e-9).
-            assert!((last.y[3] - v_star).abs() < 1e-6 * v_star, "creep {} m/s, root {v_star}", last.y[3]);
-            assert!((c.normal_force - f_n).abs() < 1e-6 * f_n, "F_n {} vs {f_n}", c.normal_force);
+            assert!((last.y[3] - v_star).abs() < 1e-6 * v_star, "{label}: creep {} m/s, root {v_star}", last.y[3]);
+            assert!((total_fn(last) - f_n).abs() < 1e-6 * f_n, "{label}: F_n {} vs {f_n}", total_fn(last));
         } else {
             // Above: sliding; far above v_t, μ → μ_d + 2(μ_s − μ_d)/(1+s²).
             let a_closed = G * (theta.sin() - p.dynamic_friction * theta.cos() * (m + m_c) / m);
@@ -405,20 +428,21 @@ fn block_on_slope_creeps_below_friction_angle_and_slides_above() {
             let (s1, s2) = (at(0.5), at(1.0));
             let a_meas = (s2.y[3] - s1.y[3]) / (s2.t - s1.t);
             println!(
-                "tan θ {tan_theta}: a = {a_meas:.9} m/s² over [0.5, 1] s, g (sin θ − μ_d cos θ) = {a_closed:.9} (rel {:.2e}); slip at 0.5 s {:.4} m/s",
+                "{label}, tan θ {tan_theta}: a = {a_meas:.9} m/s² over [0.5, 1] s, g (sin θ − μ_d cos θ) = {a_closed:.9} (rel {:.2e}); slip at 0.5 s {:.4} m/s",
                 (a_meas - a_closed) / a_closed,
                 s1.y[3]
             );
             // As asked: 2 %. (The residual 2(μ_s − μ_d)/(1+s²) at s > 100 is < 4e-5 of μ_d.)
-            assert!((a_meas - a_closed).abs() < 0.02 * a_closed, "a {a_meas} vs {a_closed}");
+            assert!((a_meas - a_closed).abs() < 0.02 * a_closed, "{label}: a {a_meas} vs {a_closed}");
             // Tighter, pointwise: u̇ equals the Hollars law at each sample's slip speed.
             for x in s.iter().filter(|x| x.t >= 0.5) {
                 let mu = sinew_contact::friction_coefficient(&p, x.y[3]);
-                let a_law = G * theta.sin() - mu * x.contacts[0].normal_force / m;
-                assert!((x.udot[1] - a_law).abs() < 1e-9 * G, "t {}: u̇ {} vs law {a_law}", x.t, x.udot[1]);
-                assert!((x.contacts[0].normal_force - f_n).abs() < 1e-6 * f_n, "t {}: F_n {}", x.t, x.contacts[0].normal_force);
+                let a_law = G * theta.sin() - mu * total_fn(x) / m;
+                assert!((x.udot[1] - a_law).abs() < 1e-9 * G, "{label}, t {}: u̇ {} vs law {a_law}", x.t, x.udot[1]);
+                assert!((total_fn(x) - f_n).abs() < 1e-6 * f_n, "{label}, t {}: F_n {}", x.t, total_fn(x));
             }
         }
+    }
     }
 }
 
@@ -678,4 +702,143 @@ fn runner_writes_one_contact_episode_per_bounce() {
     assert!(ec_max > 0.5 * m * G * h, "energy.contact should hold the impact energy at the deepest point");
     // Scenario rtol 1e-9: 1e-6 of m g h.
     assert!(drift < 1e-6 * m * G * h, "energy drift {drift} J");
+}
+
+// ---------------------------------------------------------------- 6. flat contacts: the manifold
+
+/// URDF `<inertial>` with a diagonal inertia.
+fn inertial3(m: f64, i: [f64; 3]) -> String {
+    format!(r#"<inertial><mass value="{m}"/><inertia ixx="{}" iyy="{}" izz="{}" ixy="0" ixz="0" iyz="0"/></inertial>"#, i[0], i[1], i[2])
+}
+
+/// A body of mass `m` (inertia `i`, COM at its origin) carrying `collision`,
+/// on the chain of joints `joints` (each `(type, axis)`, all at the origin):
+/// the intermediate links weigh `m_c` (inertia 1e-6 kg m²) each.
+fn carried_body(name: &str, joints: &[(&str, &str)], m: f64, i: [f64; 3], m_c: f64, collision: &str) -> Model {
+    let mut links = String::from("<link name=\"ground\"/>\n");
+    let mut js = String::new();
+    for (k, (kind, axis)) in joints.iter().enumerate() {
+        let parent = if k == 0 { "ground".to_string() } else { format!("c{}", k - 1) };
+        let child = if k + 1 == joints.len() { "body".to_string() } else { format!("c{k}") };
+        if k + 1 < joints.len() {
+            links.push_str(&format!("  <link name=\"{child}\">{}</link>\n", inertial3(m_c, [1e-6; 3])));
+        }
+        js.push_str(&format!(
+            "  <joint name=\"j{k}\" type=\"{kind}\"><parent link=\"{parent}\"/><child link=\"{child}\"/><origin xyz=\"0 0 0\" rpy=\"0 0 0\"/><axis xyz=\"{axis}\"/><limit lower=\"-10\" upper=\"10\" effort=\"1\" velocity=\"1\"/></joint>\n"
+        ));
+    }
+    links.push_str(&format!("  <link name=\"body\">{}{collision}</link>\n", inertial3(m, i)));
+    let urdf = format!("<?xml version=\"1.0\"?>\n<robot name=\"{name}\">\n{links}{js}</robot>\n");
+    load(&format!("name: {name}\nurdf: {name}.urdf\ngravity: [0.0, 0.0, -9.81]\njoint_limits: {{ enforce: false }}\n"), &urdf)
+}
+
+/// A box (m = 2 kg, half extents 0.1 × 0.05 × 0.02 m) on x, y, z sliders and
+/// roll (x), pitch (y) hinges, dropped from 1 cm with a tilt of 0.05 rad roll
+/// and −0.03 rad pitch, onto a plane and onto a box table top at the same
+/// height. With one contact point per pair it rocked from corner to corner;
+/// with the manifold it must come to rest level, each bottom corner carrying a
+/// quarter of the weight `W = (m + 2 m_c) g` (the z slider's and the roll
+/// hinge's carriers move vertically with it): centre at `hz − (W/4k)^{1/n}`.
+#[test]
+fn box_dropped_on_a_plane_or_table_rests_level_on_four_corners() {
+    let (m, m_c, k, n) = (2.0, 0.01, 2.0e5, 1.5);
+    let h = Vector3::new(0.1, 0.05, 0.02);
+    let inertia = [m / 3.0 * (h.y * h.y + h.z * h.z), m / 3.0 * (h.x * h.x + h.z * h.z), m / 3.0 * (h.x * h.x + h.y * h.y)];
+    let collision = format!(r#"<collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="{} {} {}"/></geometry></collision>"#, 2.0 * h.x, 2.0 * h.y, 2.0 * h.z);
+    let joints = [("prismatic", "1 0 0"), ("prismatic", "0 1 0"), ("prismatic", "0 0 1"), ("revolute", "1 0 0"), ("revolute", "0 1 0")];
+    let model = carried_body("box5", &joints, m, inertia, m_c, &collision);
+    let p = material(k, n, 0.5, 1.0, 0.8, 0.6, 0.01);
+    let table = EnvObject { name: "table".into(), pose: pose_from_xyz_rpy([0.0, 0.0, -0.1], [0.0; 3]), shape: Shape::Box { half_extents: Vector3::new(1.0, 1.0, 0.1) }, params: p };
+    let w = (m + 2.0 * m_c) * G;
+    let delta = (w / (4.0 * k)).powf(1.0 / n);
+    let z_rest = h.z - delta;
+    for (label, object) in [("plane", plane("floor", [0.0; 3], [0.0; 3], p)), ("table top", table)] {
+        let y0 = state(&[0.0, 0.0, h.z + 0.01, 0.05, -0.03], &[0.02, -0.01, 0.0, 0.0, 0.0]);
+        let s = simulate(&model, std::slice::from_ref(&object), &y0, &grid(10.0, 0.01), 1e-10, 1e-13, 1e-2);
+        let at = |t: f64| s.iter().find(|x| (x.t - t).abs() < 1e-9).expect("sample");
+        let s5 = at(5.0);
+        let late = || s.iter().filter(|x| x.t >= 5.0);
+        let tilt = late().map(|x| x.y[3].abs().max(x.y[4].abs())).fold(0.0, f64::max);
+        let sink = late().map(|x| (x.y[2] - s5.y[2]).abs()).fold(0.0, f64::max);
+        let rock = late().map(|x| x.y[8].abs().max(x.y[9].abs())).fold(0.0, f64::max);
+        let last = s.last().unwrap();
+        println!(
+            "box on {label}: z(5 s) − z_rest = {:.3e} m (δ = {delta:.9e}); max tilt over [5, 10] s {tilt:.3e} rad, max tilt rate {rock:.3e} rad/s, \
+             max |z − z(5 s)| {sink:.3e} m; {} contact points at 10 s, forces {:?}",
+            s5.y[2] - z_rest,
+            last.contacts.len(),
+            last.contacts.iter().map(|c| c.normal_force).collect::<Vec<_>>()
+        );
+        // Rocking modes: per corner stiffness n k δ^{n−1} ≈ 8.7e3 N/m and
+        // damping 3/2 c W/4 ≈ 7 N s/m give roll and pitch decay rates
+        // 4 b ρ²/(2 I) ≈ 18 and 20 1/s (ρ = hy, hx), heave 4b/(2m) ≈ 7 1/s: by
+        // 5 s the drop's tilt (5e-2 rad) is below e^{−35}, so what is left is
+        // the integrator's error (atol 1e-13 on q, i.e. 1e-13 m over the
+        // 0.05 m lever: ~1e-12 rad). The equilibrium is exactly level (the
+        // four corners at equal depth, the COM over their centroid). Bound
+        // 1e-9 rad, far below the 1e-6 rad asked and ~1e4 below a single-point
+        // contact's smallest rocking (it cannot rest level at all).
+        assert!(tilt < 1e-9, "{label}: tilt {tilt:e} rad after settling");
+        assert!(rock < 1e-9, "{label}: still rocking at {rock:e} rad/s");
+        // Height: as the sphere's (same tolerances and reasons): 1e-11 m.
+        assert!((s5.y[2] - z_rest).abs() < 1e-11, "{label}: rests at {} m, closed form {z_rest} m", s5.y[2]);
+        assert!(sink < 1e-12, "{label}: sank {sink:e} m after settling");
+        assert_eq!(last.contacts.len(), 4, "{label}: {:?}", last.contacts);
+        for c in &last.contacts {
+            assert!((c.normal - Vector3::z()).norm() < 1e-12);
+            assert!((c.depth - delta).abs() < 1e-11, "{label}: corner depth {} vs {delta}", c.depth);
+            // F_n = W/4 to n × the relative depth error (≤ 1e-11/8.5e-4 ≈ 1.2e-8): 1e-7.
+            assert!((c.normal_force - 0.25 * w).abs() < 1e-7 * w, "{label}: corner force {} vs W/4 {}", c.normal_force, 0.25 * w);
+        }
+        let total: f64 = last.contacts.iter().map(|c| c.normal_force).sum();
+        assert!((total - w).abs() < 1e-7 * w, "{label}: Σ F_n {total} vs W {w}");
+        // Energy.contact sums the four points: 4 k δ^{n+1}/(n+1).
+        let ec: f64 = last.contacts.iter().map(|c| k * c.depth.powf(n + 1.0) / (n + 1.0)).sum();
+        assert!((last.energy.contact - ec).abs() < 1e-12 * ec && (ec - 4.0 * k * delta.powf(n + 1.0) / (n + 1.0)).abs() < 1e-7 * ec, "{label}: Energy.contact {}", last.energy.contact);
+    }
+}
+
+/// The arm model's hand is a capsule (r 0.025 m, cylindrical length 0.13 m).
+/// Laid along a plane (axis along x, on x and z sliders and a pitch hinge),
+/// dropped from 5 mm with a 0.1 rad pitch, it comes to rest level on its two
+/// end points, each carrying half of `W = (m + m_c) g`: axis at
+/// `r − (W/2k)^{1/n}`.
+#[test]
+fn capsule_laid_on_a_plane_rests_level_on_its_two_ends() {
+    let (m, m_c, k, n, r, len) = (0.42, 0.01, 2.0e5, 1.5, 0.025, 0.13);
+    let iyy = m * (len * len / 12.0 + r * r / 4.0);
+    let collision = format!(r#"<collision><origin xyz="0 0 0" rpy="0 {} 0"/><geometry><capsule radius="{r}" length="{len}"/></geometry></collision>"#, std::f64::consts::FRAC_PI_2);
+    let joints = [("prismatic", "1 0 0"), ("prismatic", "0 0 1"), ("revolute", "0 1 0")];
+    let model = carried_body("capsule3", &joints, m, [0.5 * m * r * r, iyy, iyy], m_c, &collision);
+    let p = material(k, n, 0.5, 1.0, 0.8, 0.6, 0.01);
+    let w = (m + m_c) * G;
+    let delta = (w / (2.0 * k)).powf(1.0 / n);
+    let z_rest = r - delta;
+    let y0 = state(&[0.0, r + 0.005, 0.1], &[0.01, 0.0, 0.0]);
+    let s = simulate(&model, &[plane("ground", [0.0; 3], [0.0; 3], p)], &y0, &grid(10.0, 0.01), 1e-10, 1e-13, 1e-2);
+    let at = |t: f64| s.iter().find(|x| (x.t - t).abs() < 1e-9).expect("sample");
+    let s5 = at(5.0);
+    let late = || s.iter().filter(|x| x.t >= 5.0);
+    let tilt = late().map(|x| x.y[2].abs()).fold(0.0, f64::max);
+    let sink = late().map(|x| (x.y[1] - s5.y[1]).abs()).fold(0.0, f64::max);
+    let last = s.last().unwrap();
+    println!(
+        "capsule: z(5 s) − z_rest = {:.3e} m (δ = {delta:.9e}); max tilt over [5, 10] s {tilt:.3e} rad; max |z − z(5 s)| {sink:.3e} m; forces {:?}",
+        s5.y[1] - z_rest,
+        last.contacts.iter().map(|c| c.normal_force).collect::<Vec<_>>()
+    );
+    // Pitch mode: 2 ends, stiffness n k δ^{n−1} ≈ 2.9e3 N/m, damping
+    // 3/2 c W/2 ≈ 3 N s/m at ρ = 0.065 m: decay 2 b ρ²/(2 I_yy) ≈ 20 1/s,
+    // heave 2b/(2m) ≈ 7 1/s; by 5 s the residual is the integrator's
+    // (~1e-13 m / 0.065 m). Bound 1e-9 rad (as the box).
+    assert!(tilt < 1e-9, "tilt {tilt:e} rad after settling");
+    assert!((s5.y[1] - z_rest).abs() < 1e-11, "rests at {} m, closed form {z_rest} m", s5.y[1]);
+    assert!(sink < 1e-12, "sank {sink:e} m");
+    assert_eq!(last.contacts.len(), 2);
+    for c in &last.contacts {
+        assert!((c.depth - delta).abs() < 1e-11, "end depth {} vs {delta}", c.depth);
+        assert!((c.normal_force - 0.5 * w).abs() < 1e-7 * w, "end force {} vs W/2 {}", c.normal_force, 0.5 * w);
+        // The points are the ends' lowest surface points, ±len/2 along x from the centre.
+        assert!(((c.point.x - last.y[0]).abs() - 0.5 * len).abs() < 1e-9 && (c.point.z - (last.y[1] - r)).abs() < 1e-9, "point {:?}", c.point);
+    }
 }

@@ -14,7 +14,7 @@ pub use law::{
 };
 pub use shape::{from_pose, to_pose, Shape};
 pub use spec::{pose_from_xyz_rpy, ContactSpec, EnvObjectSpec, EnvironmentSpec, ShapeSpec};
-pub use world::{BodyShape, ContactPoint, ContactWorld, EnvObject};
+pub use world::{BodyShape, ContactPoint, ContactWorld, EnvObject, FALLBACK_TOLERANCE};
 
 /// Re-export of the rapier (f64) crate whose parry does the geometry.
 pub use rapier3d_f64;

@@ -1,9 +1,10 @@
 //! The contact world: body shapes against static environment objects.
 
 use nalgebra::{Isometry3, Vector3};
+use rapier3d_f64::glamx::DVec3;
 use rapier3d_f64::parry::math::Pose;
 use rapier3d_f64::parry::query;
-use rapier3d_f64::parry::shape::SharedShape;
+use rapier3d_f64::parry::shape::{Ball, SharedShape};
 
 use crate::error::ContactError;
 use crate::law::ContactParams;
@@ -34,14 +35,17 @@ pub struct BodyShape {
     pub shape: Shape,
 }
 
-/// One body-shape / environment-object pair in penetration.
+/// One point of the contact manifold of a body-shape / environment-object
+/// pair in penetration (a pair can have several, see [`ContactWorld::detect`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactPoint {
     /// Index into the body shapes given to [`ContactWorld::new`].
     pub shape: usize,
     /// Index into the environment objects given to [`ContactWorld::new`].
     pub object: usize,
-    /// Deepest point of the body surface inside the object, world frame [m].
+    /// Point of the body surface inside the object, world frame [m]: a
+    /// candidate vertex moved by its radius against the normal, or parry's
+    /// deepest point for the fallback.
     pub point: Vector3<f64>,
     /// Unit normal, world frame: the direction the environment pushes the body.
     pub normal: Vector3<f64>,
@@ -67,6 +71,8 @@ pub struct ContactWorld {
     body_shapes: Vec<BodyShape>,
     env: Vec<EnvObject>,
     body_geom: Vec<Compiled>,
+    /// Per body shape: its core ⊕ ball decomposition (the candidate vertices), if it has one.
+    cores: Vec<Option<Core>>,
     /// World poses of the parry environment shapes (object pose ∘ offset).
     env_geom: Vec<(Compiled, Pose)>,
 }
@@ -102,7 +108,8 @@ impl ContactWorld {
             let world = to_pose(&o.pose) * offset;
             env_geom.push((Compiled { shape, offset, kind: o.shape.kind() }, world));
         }
-        Ok(ContactWorld { body_shapes, env, body_geom, env_geom })
+        let cores = body_shapes.iter().map(|b| Core::of(&b.shape)).collect();
+        Ok(ContactWorld { body_shapes, env, body_geom, cores, env_geom })
     }
 
     /// The body shapes, in the order given to [`ContactWorld::new`].
@@ -121,15 +128,47 @@ impl ContactWorld {
     }
 
     /// `poses[i]` is the world pose of body shape `i`'s local frame. Clears
-    /// `out`, then appends one [`ContactPoint`] for every body-shape /
-    /// environment-object pair in penetration (depth > 0), ordered by body
-    /// shape index, then object index.
+    /// `out`, then appends a contact manifold — one or more [`ContactPoint`]s
+    /// — for every body-shape / environment-object pair in penetration,
+    /// ordered by body shape index, then object index, then candidate index
+    /// (the fallback point, when present, last).
     ///
-    /// One point per pair: parry's `query::contact` deepest point (GJK/EPA
-    /// for convex pairs, closed form for sphere/plane and support map/plane,
-    /// the deepest triangle for meshes). The point is on the body surface
-    /// (`Contact::point2`), the normal is parry's `normal1` (outward from the
-    /// environment object), the depth `−dist`.
+    /// **Candidates.** Each body shape is a core ⊕ ball(r): a sphere is its
+    /// centre ⊕ radius, a capsule its axis segment ⊕ radius (candidates: the
+    /// two end points, −z then +z), a box its 8 corners with r = 0 (corner
+    /// `k` has local coordinates `(±hx, ±hy, ±hz)`, bit 0 of `k` the sign of
+    /// x, bit 1 of y, bit 2 of z; set = +). A candidate vertex `v` has depth
+    /// `δ = r − sd(v)`, `sd` the signed distance of `v` to the object
+    /// (negative inside), its point `v − r n̂` on the body surface and its
+    /// normal n̂ the object's outward surface normal at the projection of `v`.
+    /// Against a `Plane` `sd` is `n̂·(v − o)` in closed form; against a box,
+    /// sphere, capsule or cylinder it is parry's point projection (the
+    /// ball(r)-at-`v` contact query, exact signed distance to a convex
+    /// solid); against a mesh (a triangle surface, no inside) it is the
+    /// unsigned distance to the nearest triangle, so only candidates with
+    /// r > 0 (sphere, capsule) are used there.
+    ///
+    /// **Fallback.** The vertex set is exact for sphere, capsule and box on a
+    /// plane (the signed distance to a plane is linear, so its minimum over a
+    /// segment or box is at a vertex) and for a sphere against anything. For
+    /// a capsule or box against another object the deepest point can lie
+    /// between vertices (a box edge across a table edge, a capsule across a
+    /// box edge). Then parry's single deepest point (`query::contact`, depth
+    /// `δ_p`) is added with the depth `δ_f = δ_p − max(0, max_i δ_i) − ε`
+    /// when that is positive, `ε` = [`FALLBACK_TOLERANCE`] × the shape's
+    /// size (absorbs the GJK/EPA error so that a flat contact the vertices
+    /// already describe does not gain a spurious point). Cylinders, body
+    /// meshes (convex hulls) and boxes against meshes have no candidates and
+    /// get parry's deepest point with its full depth, as before.
+    ///
+    /// **Continuity.** Candidate depths are continuous in the pose (signed
+    /// distance is 1-Lipschitz) and a candidate enters or leaves the set
+    /// only at δ = 0, so the summed force `Σ k δ^n` is continuous. The
+    /// fallback depth is continuous too (δ_p is continuous, and so is the max
+    /// of the vertex depths), but its point and normal are parry's deepest
+    /// feature, which can jump when the deepest feature changes; it is not
+    /// the gradient of a potential, so a fallback contact is not exactly
+    /// conservative. See `docs/contact.md`.
     ///
     /// Errors: `poses.len()` differs from the number of body shapes, a pose is
     /// not finite, or parry has no query for a pair (then `out` is left
@@ -144,28 +183,126 @@ impl ContactWorld {
                 poses.len(),
             ));
         }
+        let mut verts: Vec<Vector3<f64>> = Vec::with_capacity(8);
         for (i, (g, iso)) in self.body_geom.iter().zip(poses).enumerate() {
             validate_pose("ContactWorld::detect", &format!("poses[{i}]"), iso)?;
             let pose = to_pose(iso) * g.offset;
+            let core = self.cores[i].as_ref();
+            verts.clear();
+            if let Some(c) = &core {
+                verts.extend(c.local.iter().map(|p| iso * nalgebra::Point3::from(*p)).map(|p| p.coords));
+            }
             for (j, (eg, epose)) in self.env_geom.iter().enumerate() {
-                let c = query::contact(epose, eg.shape.as_ref(), &pose, g.shape.as_ref(), 0.0).map_err(|_| {
-                    ContactError::Unsupported { shape: i, shape_kind: g.kind, object: j, object_kind: eg.kind }
-                })?;
+                let unsupported = || ContactError::Unsupported { shape: i, shape_kind: g.kind, object: j, object_kind: eg.kind };
+                let env = &self.env[j];
+                let is_plane = matches!(env.shape, Shape::Plane);
+                let is_mesh = matches!(env.shape, Shape::Mesh { .. });
+                // Candidates used against this object.
+                let use_vertices = match &core {
+                    Some(c) => !(is_mesh && c.radius == 0.0),
+                    None => false,
+                };
+                let mut max_vertex_depth = 0.0f64;
+                if use_vertices {
+                    let Some(c) = &core else { continue };
+                    if is_plane {
+                        let n = env.pose.rotation * Vector3::z();
+                        let o = env.pose.translation.vector;
+                        for v in &verts {
+                            let depth = c.radius - n.dot(&(v - o));
+                            if depth > 0.0 {
+                                max_vertex_depth = max_vertex_depth.max(depth);
+                                out.push(ContactPoint { shape: i, object: j, point: v - c.radius * n, normal: n, depth });
+                            }
+                        }
+                    } else {
+                        let ball = Ball::new(c.radius);
+                        for v in &verts {
+                            let bpose = Pose::from_translation(DVec3::new(v.x, v.y, v.z));
+                            let hit = query::contact(epose, eg.shape.as_ref(), &bpose, &ball, 0.0).map_err(|_| unsupported())?;
+                            if let Some(h) = hit {
+                                let depth = -h.dist;
+                                if depth > 0.0 {
+                                    max_vertex_depth = max_vertex_depth.max(depth);
+                                    let n = to_na(h.normal1).normalize();
+                                    out.push(ContactPoint { shape: i, object: j, point: v - c.radius * n, normal: n, depth });
+                                }
+                            }
+                        }
+                    }
+                }
+                // Fallback: parry's deepest point.
+                let exact = match &core {
+                    Some(c) => is_plane || c.kind == CoreKind::Point,
+                    None => false,
+                };
+                if exact && use_vertices {
+                    continue;
+                }
+                let eps = if use_vertices { core.as_ref().map_or(0.0, |c| FALLBACK_TOLERANCE * c.size) } else { 0.0 };
+                let c = query::contact(epose, eg.shape.as_ref(), &pose, g.shape.as_ref(), 0.0).map_err(|_| unsupported())?;
                 if let Some(c) = c {
-                    let depth = -c.dist;
+                    let depth = -c.dist - max_vertex_depth - eps;
                     if depth > 0.0 {
-                        out.push(ContactPoint {
-                            shape: i,
-                            object: j,
-                            point: to_na(c.point2),
-                            normal: to_na(c.normal1).normalize(),
-                            depth,
-                        });
+                        out.push(ContactPoint { shape: i, object: j, point: to_na(c.point2), normal: to_na(c.normal1).normalize(), depth });
                     }
                 }
             }
         }
         Ok(())
+    }
+}
+
+/// Relative tolerance of the fallback point (see [`ContactWorld::detect`]):
+/// the fallback depth is reduced by this times the body shape's size (its
+/// largest half extent, or capsule half length + radius), so GJK/EPA
+/// round-off on a contact the vertex candidates already describe adds no
+/// point. 1e-6 × a 0.1 m shape = 0.1 µm, far below contact depths of
+/// interest (a force error ≤ k ε^n, 3e-6 N at k = 1e5, n = 1.5).
+pub const FALLBACK_TOLERANCE: f64 = 1e-6;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum CoreKind {
+    Point,
+    Segment,
+    Box,
+}
+
+/// A body shape as core ⊕ ball(radius): the core's vertices in the shape's
+/// local frame.
+#[derive(Debug, Clone)]
+struct Core {
+    kind: CoreKind,
+    local: Vec<Vector3<f64>>,
+    radius: f64,
+    /// Size scale of the shape [m].
+    size: f64,
+}
+
+impl Core {
+    fn of(shape: &Shape) -> Option<Core> {
+        match shape {
+            Shape::Sphere { radius } => Some(Core { kind: CoreKind::Point, local: vec![Vector3::zeros()], radius: *radius, size: *radius }),
+            Shape::Capsule { radius, length } => {
+                let a = 0.5 * length;
+                Some(Core {
+                    kind: CoreKind::Segment,
+                    local: vec![Vector3::new(0.0, 0.0, -a), Vector3::new(0.0, 0.0, a)],
+                    radius: *radius,
+                    size: a + radius,
+                })
+            }
+            Shape::Box { half_extents: h } => {
+                let local = (0..8)
+                    .map(|k| {
+                        let s = |bit: usize| if k & (1 << bit) != 0 { 1.0 } else { -1.0 };
+                        Vector3::new(s(0) * h.x, s(1) * h.y, s(2) * h.z)
+                    })
+                    .collect();
+                Some(Core { kind: CoreKind::Box, local, radius: 0.0, size: h.amax() })
+            }
+            _ => None,
+        }
     }
 }
 

@@ -2,9 +2,11 @@
 //!
 //! Tolerances: sphere/plane and support-map/plane contacts are closed form in
 //! parry (support point along the normal), so depth and point are checked to
-//! 1e-12 m (round-off at 0.1 m scale). Pairs that go through GJK/EPA
-//! (capsule/box) are checked to 1e-6 m and 1e-6 in the normal, EPA's
-//! convergence tolerance at this scale.
+//! 1e-12 m (round-off at 0.1 m scale). The capsule on a box top is now its
+//! two end points by point projection onto the cuboid (closed form), so it
+//! is checked to 1e-12 m too. (GJK/EPA pairs, the fallback of
+//! `tests/manifold.rs`, would be checked to 1e-6 m and 1e-6 in the normal, EPA's
+//! convergence tolerance at this scale.)
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use sinew_contact::{pose_from_xyz_rpy, BodyShape, ContactParams, ContactPoint, ContactWorld, EnvObject, Shape};
@@ -67,15 +69,17 @@ fn box_edge_on_plane() {
         Translation3::new(0.0, 0.0, h),
         UnitQuaternion::from_euler_angles(std::f64::consts::FRAC_PI_4, 0.0, 0.0),
     );
+    // The manifold: the edge's two corners, x = −hx then +hx (corner order).
     let c = detect1(&mut w, pose);
-    assert_eq!(c.len(), 1);
-    let c = c[0];
+    assert_eq!(c.len(), 2, "{c:?}");
     let depth = (hy + hz) * s - h;
-    assert!((c.depth - depth).abs() < 1e-12, "depth {} vs {depth}", c.depth);
-    assert!(close(&c.normal, &Vector3::z(), 1e-12));
-    assert!((c.point.z - (h - (hy + hz) * s)).abs() < 1e-12);
-    assert!((c.point.y - (hz - hy) * s).abs() < 1e-12);
-    assert!(c.point.x.abs() <= hx + 1e-12);
+    for (c, x) in c.iter().zip([-hx, hx]) {
+        assert!((c.depth - depth).abs() < 1e-12, "depth {} vs {depth}", c.depth);
+        assert!(close(&c.normal, &Vector3::z(), 1e-12));
+        assert!((c.point.z - (h - (hy + hz) * s)).abs() < 1e-12);
+        assert!((c.point.y - (hz - hy) * s).abs() < 1e-12);
+        assert!((c.point.x - x).abs() <= 1e-12);
+    }
 }
 
 #[test]
@@ -93,13 +97,15 @@ fn capsule_lying_on_box_top() {
         Translation3::new(0.1, 0.05, top + r - depth),
         UnitQuaternion::from_euler_angles(0.0, std::f64::consts::FRAC_PI_2, 0.0),
     );
+    // The manifold: the two end points (point projection onto the cuboid, closed form).
     let c = detect1(&mut w, pose);
-    assert_eq!(c.len(), 1);
-    let c = c[0];
-    assert!((c.depth - depth).abs() < 1e-6, "depth {}", c.depth);
-    assert!(close(&c.normal, &Vector3::z(), 1e-6), "normal {:?}", c.normal);
-    assert!((c.point.z - (top - depth)).abs() < 1e-6);
-    assert!((c.point.x - 0.1).abs() <= 0.5 * len + 1e-6 && (c.point.y - 0.05).abs() < 1e-6);
+    assert_eq!(c.len(), 2, "{c:?}");
+    for (c, x) in c.iter().zip([0.1 - 0.5 * len, 0.1 + 0.5 * len]) {
+        assert!((c.depth - depth).abs() < 1e-12, "depth {}", c.depth);
+        assert!(close(&c.normal, &Vector3::z(), 1e-12), "normal {:?}", c.normal);
+        assert!((c.point.z - (top - depth)).abs() < 1e-12);
+        assert!((c.point.x - x).abs() <= 1e-12 && (c.point.y - 0.05).abs() < 1e-12, "point {:?}", c.point);
+    }
     // Lifted clear of the top: nothing.
     let lifted = Isometry3::from_parts(Translation3::new(0.1, 0.05, top + r + 1e-4), pose.rotation);
     assert!(detect1(&mut w, lifted).is_empty());
@@ -213,7 +219,9 @@ fn nothing_when_separated_and_order_is_deterministic() {
     // All sunk 1 cm into the floor, shape 1 also touching the table.
     let down = [at(-2.0, 0.0, 0.04), at(0.0, 0.0, 0.04 + 0.5 - 0.07), at(2.0, 0.0, 0.04), at(3.0, 0.0, -0.01)];
     w.detect(&down, &mut out).unwrap();
-    let pairs: Vec<_> = out.iter().map(|c| (c.shape, c.object)).collect();
+    let mut pairs: Vec<_> = out.iter().map(|c| (c.shape, c.object)).collect();
+    assert!(pairs.windows(2).all(|p| p[0] <= p[1]), "ordered by (shape, object): {pairs:?}");
+    pairs.dedup();
     assert_eq!(pairs, vec![(0, 0), (1, 1), (2, 0), (3, 0)]);
     let first = out.clone();
     w.detect(&up, &mut out).unwrap();

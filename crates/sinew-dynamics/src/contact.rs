@@ -2,9 +2,13 @@
 //! the static environment of a scenario, in a Rapier/parry collision world
 //! posed from the coupled kinematics of stage 1 ([`sinew_contact`]).
 //!
-//! Each contact's force (Hunt–Crossley normal force and Hollars regularized
-//! Coulomb friction, see `docs/contact.md`) acts at the contact point of the
-//! body, so it enters Kane's equations as `Q_r = V_p,r · F` for every speed —
+//! A shape pair in contact has a manifold of one or more points
+//! ([`sinew_contact::ContactWorld::detect`]: a box's corners, a capsule's
+//! ends). Each point gets its own force (Hunt–Crossley normal force and
+//! Hollars regularized Coulomb friction, both stateless, see
+//! `docs/contact.md`) from its own depth and point velocity, and each acts at
+//! its point of the body, so it enters Kane's equations as
+//! `Q_r = V_p,r · F` for every speed —
 //! on a flexible link through the section frame the shape is fixed in, so an
 //! impact excites the bone's modes.
 //!
@@ -36,7 +40,8 @@ pub enum ContactSetupError {
     Contact(#[from] sinew_contact::ContactError),
 }
 
-/// One active contact at the last evaluation.
+/// One active contact point at the last evaluation (a pair in contact has
+/// one record per point of its manifold, in detection order).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactRecord {
     /// Body-shape index (see [`ContactSet::shape_names`]).
@@ -112,7 +117,8 @@ pub(crate) fn build(model: &Model, deps: &[Vec<usize>], anchors: &mut Vec<Anchor
 }
 
 impl ContactSet {
-    /// Contact stiffness energy of one record, `k δ^{n+1}/(n+1)` [J].
+    /// Contact stiffness energy of one record (one manifold point),
+    /// `k δ^{n+1}/(n+1)` [J]; the contact energy is its sum over all records.
     pub fn potential(&self, r: &ContactRecord) -> f64 {
         self.world.params(r.object).map_or(0.0, |p| p.stiffness * r.depth.powf(p.exponent + 1.0) / (p.exponent + 1.0))
     }

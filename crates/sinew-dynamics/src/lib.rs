@@ -568,8 +568,10 @@ impl<'m> Dynamics<'m> {
     }
 
     /// Stage 3, `frames ⇒ contact forces`: pose every collision shape, find
-    /// the penetrating pairs, and add each contact force `F` at its point `p`
-    /// to the generalized forces, `Q_r += V_p,r · F`.
+    /// the penetrating pairs and their contact manifolds (several points per
+    /// pair), and add each point's contact force `F` (normal and friction
+    /// from that point's depth and velocity) at its point `p` to the
+    /// generalized forces, `Q_r += V_p,r · F`.
     pub fn fwd_contact(&mut self) -> Result<(), DynamicsError> {
         let Some(mut set) = self.contact.take() else {
             self.ws.contacts.clear();
