@@ -83,35 +83,6 @@ fn box_edge_on_plane() {
 }
 
 #[test]
-fn capsule_lying_on_box_top() {
-    let (r, len) = (0.03, 0.2);
-    let top = 0.02;
-    let mut w = ContactWorld::new(
-        vec![body(Shape::Capsule { radius: r, length: len })],
-        vec![env("table", Isometry3::identity(), Shape::Box { half_extents: Vector3::new(0.5, 0.4, top) })],
-    )
-    .unwrap();
-    // Axis along world x (pitch 90° turns local z into world x).
-    let depth = 0.005;
-    let pose = Isometry3::from_parts(
-        Translation3::new(0.1, 0.05, top + r - depth),
-        UnitQuaternion::from_euler_angles(0.0, std::f64::consts::FRAC_PI_2, 0.0),
-    );
-    // The manifold: the two end points (point projection onto the cuboid, closed form).
-    let c = detect1(&mut w, pose);
-    assert_eq!(c.len(), 2, "{c:?}");
-    for (c, x) in c.iter().zip([0.1 - 0.5 * len, 0.1 + 0.5 * len]) {
-        assert!((c.depth - depth).abs() < 1e-12, "depth {}", c.depth);
-        assert!(close(&c.normal, &Vector3::z(), 1e-12), "normal {:?}", c.normal);
-        assert!((c.point.z - (top - depth)).abs() < 1e-12);
-        assert!((c.point.x - x).abs() <= 1e-12 && (c.point.y - 0.05).abs() < 1e-12, "point {:?}", c.point);
-    }
-    // Lifted clear of the top: nothing.
-    let lifted = Isometry3::from_parts(Translation3::new(0.1, 0.05, top + r + 1e-4), pose.rotation);
-    assert!(detect1(&mut w, lifted).is_empty());
-}
-
-#[test]
 fn sphere_on_rotated_plane() {
     let plane_pose = pose_from_xyz_rpy([0.3, -0.2, 0.1], [0.3, -0.4, 1.1]);
     let n = plane_pose.rotation * Vector3::z();

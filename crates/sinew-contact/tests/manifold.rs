@@ -150,9 +150,10 @@ fn manifold_force_is_continuous_through_level() {
     }
 }
 
-/// A capsule lying on a box top: its two ends, depth `r − (z_end − top)`
-/// through parry's cuboid projection (1e-12), and no fallback point while
-/// the ends describe the contact (flat, tilted, one end lifted).
+/// A capsule lying on a box top: its two ends, depth `r − (z_end − top)` and
+/// point `end − r ẑ` through parry's cuboid projection (1e-12), and no
+/// fallback point while the ends describe the contact (flat, tilted, one end
+/// lifted); lifted clear, nothing.
 #[test]
 fn capsule_on_box_top_gives_end_points_and_no_fallback() {
     let (r, len) = (0.03, 0.2);
@@ -167,13 +168,22 @@ fn capsule_on_box_top_gives_end_points_and_no_fallback() {
         let centre = Vector3::new(0.1, 0.05, top + r - depth_c);
         let c = detect1(&mut w, Isometry3::from_parts(Translation3::from(centre), rot));
         let ends = [centre + rot * Vector3::new(0.0, 0.0, -0.5 * len), centre + rot * Vector3::new(0.0, 0.0, 0.5 * len)];
-        let expected: Vec<f64> = ends.iter().map(|e| r - (e.z - top)).filter(|&d| d > 0.0).collect();
-        assert_eq!(c.len(), expected.len(), "φ {phi}: {c:?}");
-        for (p, d) in c.iter().zip(&expected) {
+        let touching: Vec<&Vector3<f64>> = ends.iter().filter(|e| r - (e.z - top) > 0.0).collect();
+        assert_eq!(c.len(), touching.len(), "φ {phi}: {c:?}");
+        for (p, e) in c.iter().zip(touching) {
+            let d = r - (e.z - top);
             assert!((p.depth - d).abs() < 1e-12, "φ {phi}: depth {} vs {d}", p.depth);
             assert!((p.normal - Vector3::z()).amax() < 1e-12);
+            // On the body surface below the end: the end moved by r against the normal.
+            assert!((p.point - (e - r * Vector3::z())).amax() < 1e-12, "φ {phi}: point {:?}", p.point);
         }
     }
+    // Lifted clear of the top: nothing.
+    let lifted = Isometry3::from_parts(
+        Translation3::new(0.1, 0.05, top + r + 1e-4),
+        UnitQuaternion::from_euler_angles(0.0, std::f64::consts::FRAC_PI_2, 0.0),
+    );
+    assert!(detect1(&mut w, lifted).is_empty());
 }
 
 /// A capsule lying across the table's edge like a see-saw, both ends off the
