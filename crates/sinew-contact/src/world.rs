@@ -73,6 +73,9 @@ pub struct ContactWorld {
     body_geom: Vec<Compiled>,
     /// Per body shape: its core ⊕ ball decomposition (the candidate vertices), if it has one.
     cores: Vec<Option<Core>>,
+    /// Scratch: the current shape's candidate vertices, world frame (kept between calls so
+    /// detection does not allocate).
+    verts: Vec<Vector3<f64>>,
     /// World poses of the parry environment shapes (object pose ∘ offset).
     env_geom: Vec<(Compiled, Pose)>,
 }
@@ -109,7 +112,7 @@ impl ContactWorld {
             env_geom.push((Compiled { shape, offset, kind: o.shape.kind() }, world));
         }
         let cores = body_shapes.iter().map(|b| Core::of(&b.shape)).collect();
-        Ok(ContactWorld { body_shapes, env, body_geom, cores, env_geom })
+        Ok(ContactWorld { body_shapes, env, body_geom, cores, verts: Vec::with_capacity(8), env_geom })
     }
 
     /// The body shapes, in the order given to [`ContactWorld::new`].
@@ -183,7 +186,7 @@ impl ContactWorld {
                 poses.len(),
             ));
         }
-        let mut verts: Vec<Vector3<f64>> = Vec::with_capacity(8);
+        let mut verts = std::mem::take(&mut self.verts);
         for (i, (g, iso)) in self.body_geom.iter().zip(poses).enumerate() {
             validate_pose("ContactWorld::detect", &format!("poses[{i}]"), iso)?;
             let pose = to_pose(iso) * g.offset;
@@ -249,6 +252,7 @@ impl ContactWorld {
                 }
             }
         }
+        self.verts = verts;
         Ok(())
     }
 }

@@ -581,6 +581,12 @@ mod tests {
             .unwrap()
     }
 
+    /// arm26 BIClong: no pennation (h = 0, cos α = 1).
+    fn biclong() -> Musculotendon {
+        Musculotendon::thelen2003(&ThelenMuscleSpec::arm26(624.3, 0.1157, 0.2723, 0.0).unwrap())
+            .unwrap()
+    }
+
     /// Tendon length at which a Thelen tendon (arm26 strain 0.033) carries `f > F_tc`,
     /// written from Thelen 2003's toe definition (k_toe = 3, toe strain 0.609 ε0, toe
     /// force 0.33 F_o) and the stiffness continuity of eq. 1.2, not from `Tendon`.
@@ -643,10 +649,7 @@ mod tests {
         ));
         assert!(m.equilibrium_state(1.5, 0.3).is_err());
         // no pennation (h = 0, cos α = 1): arm26 BIClong
-        let b = Musculotendon::thelen2003(
-            &ThelenMuscleSpec::arm26(624.3, 0.1157, 0.2723, 0.0).unwrap(),
-        )
-        .unwrap();
+        let b = biclong();
         for a in [0.0, 0.5, 1.0] {
             let s = b.equilibrium_state(a, 0.40).unwrap();
             let (_, out) = b.derivatives(a, s, 0.40).unwrap();
@@ -666,10 +669,7 @@ mod tests {
     /// to within a few ulps: 1e-14 relative.
     #[test]
     fn warm_started_equilibrium_matches_the_cold_scan() {
-        let b = Musculotendon::thelen2003(
-            &ThelenMuscleSpec::arm26(624.3, 0.1157, 0.2723, 0.0).unwrap(),
-        )
-        .unwrap();
+        let b = biclong();
         for m in [trilong(), b] {
             for (a, l_mt) in [(0.0, 0.30), (0.7, 0.29), (0.0, 0.40), (0.2, 0.39), (0.7, 0.41), (1.0, 0.43), (0.05, 0.42)] {
                 let cold = m.equilibrium_state(a, l_mt).unwrap();
@@ -796,10 +796,7 @@ mod tests {
                 "x={x}"
             );
         }
-        let b = Musculotendon::thelen2003(
-            &ThelenMuscleSpec::arm26(624.3, 0.1157, 0.2723, 0.0).unwrap(),
-        )
-        .unwrap();
+        let b = biclong();
         let (_, out) = b.derivatives(0.0, [0.0, 0.1, 0.0], 0.4).unwrap();
         assert_eq!((out.fiber_length, out.pennation_angle), (0.1, 0.0));
     }
@@ -810,10 +807,7 @@ mod tests {
     /// and past `l_o`, shortening and lengthening.
     #[test]
     fn constants_give_bitwise_the_per_call_values() {
-        let b = Musculotendon::thelen2003(
-            &ThelenMuscleSpec::arm26(624.3, 0.1157, 0.2723, 0.0).unwrap(),
-        )
-        .unwrap();
+        let b = biclong();
         for m in [trilong(), b] {
             let c = m.constants();
             for (k, &l_mt) in [0.25, 0.29, 0.30, 0.31, 0.33, 0.36, 0.45].iter().enumerate() {
