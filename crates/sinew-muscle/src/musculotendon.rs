@@ -433,46 +433,29 @@ impl Musculotendon {
         if g_hint.is_nan() {
             return self.equilibrium_state(activation, l_mt);
         }
-        // Bracket [lo, hi] with g(lo) > 0 ≥ g(hi).
-        let (mut lo, mut g_lo, mut hi, mut g_hi);
+        // Bracket [lo, hi] with g(lo) > 0 ≥ g(hi): walk from the hint, up if g(hint) > 0, down
+        // otherwise, with doubling steps until g changes sign. `(near, g_near)` is the last
+        // point on the hint's side of the sign change.
+        let up = g_hint > 0.0;
+        let (mut near, mut g_near) = (hint, g_hint);
         let mut step = 1e-6 * l_mt;
-        if g_hint > 0.0 {
-            (lo, g_lo) = (hint, g_hint);
-            loop {
-                let x = lo + step;
-                if x >= l_mt {
-                    return self.equilibrium_state(activation, l_mt);
-                }
-                let gx = g(x);
-                if gx.is_nan() {
-                    return self.equilibrium_state(activation, l_mt);
-                }
-                if gx <= 0.0 {
-                    (hi, g_hi) = (x, gx);
-                    break;
-                }
-                (lo, g_lo) = (x, gx);
-                step *= 2.0;
+        let (far, g_far) = loop {
+            let x = if up { near + step } else { near - step };
+            if !(x > x_min && x < l_mt) {
+                return self.equilibrium_state(activation, l_mt);
             }
-        } else {
-            (hi, g_hi) = (hint, g_hint);
-            loop {
-                let x = hi - step;
-                if x <= x_min {
-                    return self.equilibrium_state(activation, l_mt);
-                }
-                let gx = g(x);
-                if gx.is_nan() {
-                    return self.equilibrium_state(activation, l_mt);
-                }
-                if gx > 0.0 {
-                    (lo, g_lo) = (x, gx);
-                    break;
-                }
-                (hi, g_hi) = (x, gx);
-                step *= 2.0;
+            let gx = g(x);
+            if gx.is_nan() {
+                return self.equilibrium_state(activation, l_mt);
             }
-        }
+            if (gx > 0.0) != up {
+                break (x, gx);
+            }
+            (near, g_near) = (x, gx);
+            step *= 2.0;
+        };
+        let (mut lo, mut g_lo, mut hi, mut g_hi) =
+            if up { (near, g_near, far, g_far) } else { (far, g_far, near, g_near) };
         // Illinois: the false-position point, halving the retained end's value when the
         // same end is kept twice; bisect when the bracket did not halve.
         let mut kept = 0i8; // +1: lo kept last, −1: hi kept last
