@@ -188,10 +188,10 @@ impl Dynamics<'_> {
                     bs[at(r, cj)] -= dft_dl * rr * rj;
                 }
             }
-            for k in 0..3 {
+            for (k, &d) in dft_dx.iter().enumerate() {
                 let c = 2 * n + 3 * i + k;
                 for (r, &rr) in rho.iter().enumerate() {
-                    bs[at(r, c)] += rr * dft_dx[k];
+                    bs[at(r, c)] += rr * d;
                 }
             }
             // Muscle rows: ∂ẋ/∂q = (∂g/∂l_mt)(−ρᵀ), ∂ẋ/∂x.

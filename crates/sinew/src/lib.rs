@@ -7,6 +7,7 @@
 pub mod bench;
 pub mod check;
 pub mod draw;
+pub mod energy;
 pub mod events;
 pub mod figures;
 pub mod files;

@@ -114,6 +114,9 @@ pub struct Summary {
     pub peak_strain: Vec<LinkPeak>,
     /// Peak tendon strain per muscle (over output samples).
     pub peak_tendon_strain: Vec<TendonPeak>,
+    /// How the elastic strain energy split between skeleton and musculotendon units over the
+    /// output samples ([`crate::energy::EnergySplit`]).
+    pub energy_split: crate::energy::EnergySplit,
     /// Contact episodes, the rows of `contacts.csv`: `Some` (possibly empty) exactly when the
     /// scenario has an environment, so a live recorder knows to write `contacts.csv` too.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -743,6 +746,7 @@ pub fn run_with_sink(
         final_state: names.iter().cloned().zip(last_y.iter().copied()).collect(),
         peak_strain: data.link_peaks.clone(),
         peak_tendon_strain: data.tendon_peaks.clone(),
+        energy_split: data.energy.clone(),
         contacts: (!scenario.environment.is_empty()).then(|| contact_events.clone()),
         integrator: IntegratorReport {
             jacobian: settings.jacobian.as_str().to_string(),

@@ -131,8 +131,12 @@ pub struct RunData {
     pub link_peaks: Vec<LinkPeak>,
     /// Peak tendon strain per muscle.
     pub tendon_peaks: Vec<TendonPeak>,
+    /// Split of the elastic energy between skeleton and musculotendon units over the rows.
+    pub energy: crate::energy::EnergySplit,
     link_cols: Vec<(usize, usize)>,
     tendon_cols: Vec<(usize, usize)>,
+    /// Columns of `energy.bone_strain`, `energy.tendon`, `energy.fiber`.
+    energy_cols: [usize; 3],
 }
 
 impl RunData {
@@ -166,8 +170,10 @@ impl RunData {
                 .iter()
                 .map(|m| TendonPeak { muscle: m.clone(), strain: Peak { value: f64::NEG_INFINITY, time: 0.0, x: None }, force: 0.0 })
                 .collect(),
+            energy: crate::energy::EnergySplit::default(),
             link_cols,
             tendon_cols,
+            energy_cols: ["energy.bone_strain", "energy.tendon", "energy.fiber"].map(|n| col(n.to_string())),
             layout,
         }
     }
@@ -196,6 +202,9 @@ impl RunData {
             }
             p.force = p.force.max(force);
         }
+        let energy = |c: usize| row.get(c).copied().unwrap_or(0.0);
+        let [b, tn, f] = self.energy_cols;
+        self.energy.observe(t, energy(b), energy(tn), energy(f));
     }
 
     /// Take in the strain profile of link `f` at time `t`.

@@ -608,6 +608,37 @@ fn run_active_writes_all_outputs() {
     assert_eq!(s["integrator"]["method"], "bdf");
     assert_eq!(s["peak_strain"][0]["link"], "forearm");
 
+    // energy_split: recomputed here from the energy columns of timeseries.csv (trapezoids
+    // between rows, maxima over rows). The CSV holds each f64 exactly (shortest round-trip
+    // form), so the only difference allowed is summation order: 1e-12 relative.
+    let e = &s["energy_split"];
+    let (bone, tendon, fiber) = (
+        column(&header, "energy.bone_strain"),
+        column(&header, "energy.tendon"),
+        column(&header, "energy.fiber"),
+    );
+    let (mut ib, mut im) = (0.0, 0.0);
+    for w in rows.windows(2) {
+        let dt = w[1][time] - w[0][time];
+        ib += 0.5 * dt * (w[0][bone] + w[1][bone]);
+        im += 0.5 * dt * (w[0][tendon] + w[0][fiber] + w[1][tendon] + w[1][fiber]);
+    }
+    let near = |key: &str, want: f64| {
+        let got = e[key].as_f64().unwrap_or_else(|| panic!("energy_split.{key}: {e}"));
+        assert!((got - want).abs() <= 1e-12 * want.abs(), "energy_split.{key}: {got} vs {want}");
+    };
+    near("integral_bone", ib);
+    near("integral_musculotendon", im);
+    near("bone_share_of_integral", ib / (ib + im));
+    let peak = |c: usize| rows.iter().map(|r| r[c]).fold(0.0, f64::max);
+    near("peak_bone", peak(bone));
+    near("peak_tendon", peak(tendon));
+    near("peak_fiber", peak(fiber));
+    let last = &rows[rows.len() - 1];
+    near("bone", last[bone]);
+    near("bone_share", last[bone] / (last[bone] + last[tendon] + last[fiber]));
+    assert!(ib > 0.0 && im > ib, "the musculotendon units hold most of the elastic energy: {e}");
+
     // PNGs
     for png in PNGS {
         let bytes = std::fs::read(out.join(png)).unwrap_or_else(|e| panic!("{png}: {e}"));

@@ -375,6 +375,8 @@ fn strain_monitor_alerts_at_yield_and_writes_the_energy_split() {
     let share = e["bone_share_of_integral"].as_f64().unwrap();
     assert!(share > 0.0 && share < 1.0, "{e}");
     assert!(e["peak_tendon"].as_f64().unwrap() > 0.0 && e["peak_fiber"].as_f64().unwrap() > 0.0, "{e}");
+    // All 1501 samples received: the live split is the runner's `energy_split`, field for field.
+    assert_eq!(e, &summary["energy_split"], "monitor vs summary.json");
 }
 
 // ---------------------------------------------------------------- (c) faults

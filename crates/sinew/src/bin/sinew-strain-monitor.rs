@@ -51,25 +51,6 @@ struct BonePeak {
     yield_crossed_at: Option<f64>,
 }
 
-/// Strain energy: skeleton vs musculotendon units.
-#[derive(Debug, Clone, Default, Serialize)]
-struct EnergySplit {
-    /// At the last sample [J].
-    bone: f64,
-    tendon: f64,
-    fiber: f64,
-    /// Share of the skeleton in the elastic energy at the last sample.
-    bone_share: f64,
-    /// Peaks over the run [J].
-    peak_bone: f64,
-    peak_tendon: f64,
-    peak_fiber: f64,
-    /// Time integrals over the received samples [J s] and the skeleton's share of them.
-    integral_bone: f64,
-    integral_musculotendon: f64,
-    bone_share_of_integral: f64,
-}
-
 #[derive(Debug, Serialize)]
 struct Summary {
     run_id: String,
@@ -86,7 +67,7 @@ struct Summary {
     samples_missed: u64,
     last_time: f64,
     bones: Vec<BonePeak>,
-    energy: EnergySplit,
+    energy: sinew::energy::EnergySplit,
     alerts: Vec<String>,
 }
 
@@ -100,10 +81,6 @@ fn main() -> ExitCode {
     }
 }
 
-
-fn share(bone: f64, mtu: f64) -> f64 {
-    if bone + mtu > 0.0 { bone / (bone + mtu) } else { 0.0 }
-}
 
 fn monitor(cli: Cli) -> anyhow::Result<ExitCode> {
     let id = sinew::live::pick_run(cli.run_id, Duration::from_secs_f64(cli.wait.max(0.0)))?;
@@ -137,7 +114,7 @@ fn monitor(cli: Cli) -> anyhow::Result<ExitCode> {
         })
         .collect();
     let (eb, et, ef) = (col("energy.bone_strain"), col("energy.tendon"), col("energy.fiber"));
-    let mut energy = EnergySplit::default();
+    let mut energy = sinew::energy::EnergySplit::default();
     let mut alerts = Vec::new();
     let mut last_t: Option<f64> = None;
     let mut next_print = 0.0;
@@ -170,19 +147,7 @@ fn monitor(cli: Cli) -> anyhow::Result<ExitCode> {
         }
         let get = |c: Option<usize>| c.and_then(|i| row.get(i).copied()).unwrap_or(0.0);
         let (bone, tendon, fiber) = (get(eb), get(et), get(ef));
-        if let Some(t0) = last_t {
-            // Trapezoid with the previous sample.
-            let dt = t - t0;
-            energy.integral_bone += 0.5 * dt * (bone + energy.bone);
-            energy.integral_musculotendon += 0.5 * dt * (tendon + fiber + energy.tendon + energy.fiber);
-        }
-        energy.bone = bone;
-        energy.tendon = tendon;
-        energy.fiber = fiber;
-        energy.peak_bone = energy.peak_bone.max(bone);
-        energy.peak_tendon = energy.peak_tendon.max(tendon);
-        energy.peak_fiber = energy.peak_fiber.max(fiber);
-        energy.bone_share = share(bone, tendon + fiber);
+        energy.observe(t, bone, tendon, fiber);
         last_t = Some(t);
         if cli.every > 0.0 && t >= next_print - 1e-12 {
             next_print = ((t / cli.every + 1e-9).floor() + 1.0) * cli.every;
@@ -200,7 +165,6 @@ fn monitor(cli: Cli) -> anyhow::Result<ExitCode> {
             );
         }
     };
-    energy.bone_share_of_integral = share(energy.integral_bone, energy.integral_musculotendon);
     let (outcome_name, code) = match &outcome {
         Outcome::Finished { status, .. } => (status.clone(), ExitCode::SUCCESS),
         Outcome::RunnerDied => ("runner_died".to_string(), ExitCode::from(3)),
