@@ -18,6 +18,14 @@
 //! of the weak form (stiffness, consistent mass / damping, load and
 //! rigid-rotation coupling vectors), surface strain `ε = −c w''`, and modal
 //! analysis ([`natural_frequencies`]). All quantities are SI.
+//!
+//! For the 3D bones, on the same mesh: piecewise-linear (hat-function) fields
+//! for twist and axial stretch (`HermiteBeam::linear_shape`, one coordinate per
+//! node) and the slope Gram matrix `G(x) = ∫₀ˣ N'N'ᵀ` of the axial shortening
+//! behind geometric stiffening (`HermiteBeam::slope_gram`). A second bending
+//! plane reuses the same Hermite beam (one per flexible link in
+//! `sinew_model::FlexibleLink::beam`); the 3D coupling is assembled in
+//! `sinew-dynamics`.
 
 #![warn(missing_docs)]
 

@@ -1,6 +1,7 @@
 //! Adaptive, error-controlled integration of first-order ODE systems `dy/dt = f(t, y)` for sinew.
 //!
-//! The rest of sinew only sees [`OdeSystem`], [`integrate`] and the small value types here; the
+//! The rest of sinew only sees [`OdeSystem`], [`integrate`] and the small value types here
+//! (`sinew-dynamics` also shares the finite-difference increment [`FD_REL`], [`FD_FLOOR`]); the
 //! solver crate underneath ([diffsol] 0.19, pure Rust, dense matrices; nalgebra's or faer's
 //! LU, see "Linear algebra") never leaks through the API.
 //!

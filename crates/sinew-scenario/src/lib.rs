@@ -1,7 +1,8 @@
 //! Scenario files of sinew: which model to run, for how long, from which
 //! initial state, with which neural excitation per muscle, which joints
-//! follow a prescribed motion ([`Drive`]), how often to write output and with
-//! which integrator tolerances.
+//! follow a prescribed motion ([`Drive`]), which static objects the links can
+//! strike (`environment`), which payloads they carry, how often to write
+//! output and with which integrator tolerances.
 //!
 //! The format is documented in `docs/scenario-format.md`. [`load`] reads a
 //! file, checks everything that can be checked without the model, and

@@ -1,6 +1,8 @@
-//! The sinew runner: scenario execution, model checking and modal analysis
-//! behind the `sinew` command. The library form lets the workspace tests drive
-//! exactly what the command does.
+//! The sinew runner: scenario execution, model checking, drawing, benchmarking
+//! and modal analysis behind the `sinew` command (`run`, `check`, `draw`,
+//! `bench`, `modes`), and the file and figure writing that the live recorder
+//! `sinew-record` shares (`src/bin/` holds it and `sinew-strain-monitor`). The
+//! library form lets the workspace tests drive exactly what the command does.
 
 #![warn(missing_docs)]
 
