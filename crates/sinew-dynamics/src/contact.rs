@@ -15,12 +15,18 @@
 //! A shape on a flexible link is posed rigidly by the section at the station
 //! of its origin (its component along the beam axis); it does not bend along
 //! its own length.
+//!
+//! The stage itself, posing the shapes and applying the contact forces, is
+//! [`Dynamics::fwd_contact`].
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use sinew_contact::{BodyShape, ContactWorld, EnvObject, Shape as CShape};
 use sinew_model::{Model, Shape};
 
-use crate::{Anchor, anchor_of};
+use nalgebra::DVector;
+
+use crate::anchor::apply_point_force;
+use crate::{Anchor, Dynamics, DynamicsError, anchor_of};
 
 /// Errors building the contact world.
 #[derive(Debug, thiserror::Error)]
@@ -128,4 +134,61 @@ impl ContactSet {
 pub(crate) fn pose(origin: &Vector3<f64>, rot_frame: &nalgebra::Matrix3<f64>, offset: &Vector3<f64>, rot: &UnitQuaternion<f64>) -> Isometry3<f64> {
     let r = UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(*rot_frame));
     Isometry3::from_parts(Translation3::from(origin + rot_frame * offset), r * rot)
+}
+
+impl Dynamics<'_> {
+    /// Stage 3, `frames ⇒ contact forces`: pose every collision shape, find
+    /// the penetrating pairs and their contact manifolds (several points per
+    /// pair), and add each point's contact force `F` (normal and friction
+    /// from that point's depth and velocity) at its point `p` to the
+    /// generalized forces, `Q_r += V_p,r · F`.
+    pub fn fwd_contact(&mut self) -> Result<(), DynamicsError> {
+        let Some(mut set) = self.contact.take() else {
+            self.ws.contacts.clear();
+            return Ok(());
+        };
+        for (i, &a) in set.anchor.iter().enumerate() {
+            let f = self.anchor_frame(a);
+            set.poses[i] = pose(&f.pos, &f.rot, &self.anchors[a].offset, &set.rot[i]);
+        }
+        let mut points = std::mem::take(&mut set.points);
+        let found = set.world.detect(&set.poses, &mut points).map_err(|e| DynamicsError::Contact(e.to_string()));
+        let mut gf = std::mem::replace(&mut self.ws.gen_force, DVector::zeros(0));
+        self.ws.contacts.clear();
+        if found.is_ok() {
+            for c in &points {
+                let a = set.anchor[c.shape];
+                let fr = self.anchor_frame(a);
+                let v = fr.vel + fr.omega.cross(&(c.point - fr.pos));
+                let Some(params) = set.world.params(c.object) else { continue };
+                let cf = sinew_contact::contact_force(params, c.depth, &v, &c.normal);
+                apply_point_force(fr, &self.anchor_deps[a], &c.point, &cf.total, gf.as_mut_slice());
+                self.ws.contacts.push(ContactRecord {
+                    shape: c.shape,
+                    object: c.object,
+                    point: c.point,
+                    normal: c.normal,
+                    depth: c.depth,
+                    normal_force: cf.normal,
+                    force: cf.total,
+                });
+            }
+        }
+        self.ws.gen_force = gf;
+        set.points = points;
+        self.contact = Some(set);
+        found
+    }
+
+    /// Stage 3 at an unchanged `(q, u)`: the contacts found last time apply
+    /// their forces again (same order, so bitwise the same generalized forces).
+    pub(crate) fn reapply_contacts(&mut self) {
+        let Some(set) = &self.contact else { return };
+        let mut gf = std::mem::replace(&mut self.ws.gen_force, DVector::zeros(0));
+        for c in &self.ws.contacts {
+            let a = set.anchor[c.shape];
+            apply_point_force(self.anchor_frame(a), &self.anchor_deps[a], &c.point, &c.force, gf.as_mut_slice());
+        }
+        self.ws.gen_force = gf;
+    }
 }

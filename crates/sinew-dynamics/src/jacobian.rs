@@ -42,7 +42,8 @@ use nalgebra::DMatrix;
 // the integrator's own finite-difference increment (RADAU5's), defined once there.
 use sinew_integrate::{FD_FLOOR, FD_REL};
 
-use crate::{apply_point_force, limit_force, Dynamics, DynamicsError, Inputs};
+use crate::anchor::apply_point_force;
+use crate::{limit_force, Dynamics, DynamicsError, Inputs};
 
 /// Relative increment of the central differences of the scalar muscle and joint laws,
 /// `ε^(1/3)` (balances the `h²` truncation against the `ε/h` round-off).

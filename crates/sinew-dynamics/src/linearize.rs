@@ -155,7 +155,7 @@ enum FlexBalance {
 /// Newton's method for the flex coordinates `q_flex` at which the flex rows of `balance`
 /// vanish, at the joint coordinates of `y0`, speeds `u`, `y0`'s activations, each fiber
 /// re-equilibrated at the deflected path length ([`crate::initial_state`], warm-started from
-/// the previous evaluation's fibers by `crate::FiberEquilibria`). The Jacobian
+/// the previous evaluation's fibers by `crate::actuation::FiberEquilibria`). The Jacobian
 /// `∂r/∂q_flex` is by forward differences through that re-equilibration (step `1e-7` of each
 /// coordinate's [`crate::characteristic_scales`] value): the fibers' series compliance
 /// softens the tendons' pull on the bones, and a Jacobian that holds the fibers is too stiff
@@ -172,7 +172,7 @@ fn flex_newton(model: &Model, y0: &[f64], inputs: Inputs<'_>, u: &[f64], balance
     let scales = crate::characteristic_scales(model);
     let mut dynamics = Dynamics::new(model);
     let mut dydt = vec![0.0; model.n_states()];
-    let mut fibers = crate::FiberEquilibria::new(model);
+    let mut fibers = crate::actuation::FiberEquilibria::new(model);
     let mut residual = |q: &[f64], dynamics: &mut Dynamics<'_>| -> Result<DVector<f64>, LinearizeError> {
         let y = fibers.state(q, u, &activations)?;
         Ok(match balance {

@@ -33,7 +33,7 @@ use nalgebra::{Matrix3, Vector3};
 use sinew_model::Model;
 
 use crate::kinematics::StationConsts;
-use crate::{Six, six};
+use crate::assemble::{Six, six};
 
 /// One flex coordinate that moves the axis (bending or stretch; the twist does not).
 #[derive(Debug, Clone)]
