@@ -29,7 +29,15 @@
 //! 6. flat contacts through the contact manifold: a box dropped tilted on a
 //!    plane or a table top rests level on its four corners at
 //!    `hz − (W/4k)^{1/n}`, a capsule (the arm's hand) laid along a plane on
-//!    its two ends at `r − (W/2k)^{1/n}`.
+//!    its two ends at `r − (W/2k)^{1/n}`;
+//! 7. edge contacts through the manifold's fallback point: a swinging bar's
+//!    edge striking a table edge crosswise is held by the fallback alone
+//!    (checked against the closed-form crossing at every sample), conserves
+//!    energy when elastic (drift shrinking with rtol), never gains energy when
+//!    damped and rests at the hand-solved moment balance; a capsule and a box
+//!    edge rest across a ridge at `(m g/k)^{1/n} + ε` deep; a capsule with
+//!    one end on a table top and its side on the edge (end point + fallback)
+//!    leaks exactly the documented work `−∫ k δ_fⁿ dδ_v`.
 //!
 //! Run with `--nocapture` to see the measured numbers.
 
@@ -39,7 +47,7 @@ use nalgebra::Vector3;
 use sinew_contact::{ContactParams, ContactSpec, EnvObject, Shape, pose_from_xyz_rpy};
 use sinew_dynamics::contact::ContactRecord;
 use sinew_dynamics::{Dynamics, Energy, Inputs};
-use sinew_integrate::{Method, OdeSystem, RhsError, SolverOptions, Tolerances};
+use sinew_integrate::{Method, OdeSystem, RhsError, SolverOptions, Stats, Tolerances};
 use sinew_model::Model;
 
 const G: f64 = 9.81;
@@ -74,20 +82,25 @@ struct Sample {
 /// from growing through a whole contact in ballistic flight, where BDF's error
 /// estimate of a parabola is zero).
 fn simulate(model: &Model, env: &[EnvObject], y0: &[f64], times: &[f64], rtol: f64, atol: f64, max_step: f64) -> Vec<Sample> {
+    simulate_with_stats(model, env, y0, times, rtol, atol, max_step).0
+}
+
+/// [`simulate`], also returning the integrator's step counts.
+fn simulate_with_stats(model: &Model, env: &[EnvObject], y0: &[f64], times: &[f64], rtol: f64, atol: f64, max_step: f64) -> (Vec<Sample>, Stats) {
     let mut sys = Sys { d: Dynamics::with_environment(model, env.to_vec()).expect("contact world") };
     let mut probe = Dynamics::with_environment(model, env.to_vec()).expect("contact world");
     let mut dy = vec![0.0; model.n_states()];
     let mut out = Vec::with_capacity(times.len());
     let tol = Tolerances { rtol, atol, max_step: Some(max_step), initial_step: Some(1e-6) };
     let opts = SolverOptions::default();
-    sinew_integrate::integrate_with_options(&mut sys, Method::Bdf, &tol, &opts, 0.0, y0, times, |t, y| -> Result<(), String> {
+    let stats = sinew_integrate::integrate_with_options(&mut sys, Method::Bdf, &tol, &opts, 0.0, y0, times, |t, y| -> Result<(), String> {
         probe.derivatives(y, Inputs::default(), &mut dy).map_err(|e| e.to_string())?;
         let energy = probe.energy_after_evaluation(y).map_err(|e| e.to_string())?;
         out.push(Sample { t, y: y.to_vec(), udot: probe.ws.udot.as_slice().to_vec(), contacts: probe.ws.contacts.clone(), energy });
         Ok(())
     })
     .expect("integrates");
-    out
+    (out, stats)
 }
 
 fn grid(t_end: f64, dt: f64) -> Vec<f64> {
@@ -840,5 +853,419 @@ fn capsule_laid_on_a_plane_rests_level_on_its_two_ends() {
         assert!((c.normal_force - 0.5 * w).abs() < 1e-7 * w, "end force {} vs W/2 {}", c.normal_force, 0.5 * w);
         // The points are the ends' lowest surface points, ±len/2 along x from the centre.
         assert!(((c.point.x - last.y[0]).abs() - 0.5 * len).abs() < 1e-9 && (c.point.z - (last.y[1] - r)).abs() < 1e-9, "point {:?}", c.point);
+    }
+}
+
+// ---------------------------------------------------------------- 7. edge contacts: the fallback point carries the load
+
+/// Half side of the bar's square section [m] and its length [m]: a box of
+/// sides `BAR_L × 2 BAR_H × 2 BAR_H`, rolled 45° about its long axis, so its
+/// lowest edge runs along the bar `√2 BAR_H` below the axis.
+const BAR_L: f64 = 0.4;
+const BAR_H: f64 = 0.015;
+
+/// A rigid bar of mass `m` on a revolute joint about y at its end (the
+/// origin): local x along the bar, `q > 0` swings it down. Its collision is
+/// the rolled box, centred at `x = L/2`, like its centre of mass.
+fn swinging_bar(m: f64) -> Model {
+    let (l, a) = (BAR_L, 2.0 * BAR_H);
+    let (ixx, iyy) = (m * a * a / 6.0, m * (l * l + a * a) / 12.0);
+    let urdf = format!(
+        r#"<?xml version="1.0"?>
+<robot name="bar">
+  <link name="ground"/>
+  <link name="bar"><inertial><origin xyz="{c} 0 0" rpy="0 0 0"/><mass value="{m}"/><inertia ixx="{ixx}" iyy="{iyy}" izz="{iyy}" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><origin xyz="{c} 0 0" rpy="{roll} 0 0"/><geometry><box size="{l} {a} {a}"/></geometry></collision></link>
+  <joint name="pivot" type="revolute"><parent link="ground"/><child link="bar"/><origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-10" upper="10" effort="1" velocity="1"/></joint>
+</robot>
+"#,
+        c = 0.5 * l,
+        roll = std::f64::consts::FRAC_PI_4,
+    );
+    load("name: bar\nurdf: bar.urdf\ngravity: [0.0, 0.0, -9.81]\njoint_limits: { enforce: false }\n", &urdf)
+}
+
+/// The pitch `R_y(q)` in the xz plane: `(x, z) ↦ (x cos q + z sin q, −x sin q + z cos q)`.
+fn pitch(q: f64, x: f64, z: f64) -> (f64, f64) {
+    (x * q.cos() + z * q.sin(), -x * q.sin() + z * q.cos())
+}
+
+/// The table for the swinging bar: a box (half extents 0.5, 0.5, 0.1) whose
+/// +x top edge, along y, is the line `x = e.0, z = e.1`; the table is
+/// `x < e.0, z < e.1`.
+fn bar_table(e: (f64, f64), params: ContactParams) -> EnvObject {
+    EnvObject {
+        name: "table".into(),
+        pose: pose_from_xyz_rpy([e.0 - 0.5, 0.0, e.1 - 0.1], [0.0; 3]),
+        shape: Shape::Box { half_extents: Vector3::new(0.5, 0.5, 0.1) },
+        params,
+    }
+}
+
+/// Closed-form crossing of the bar's lowest edge (local `z = −d`,
+/// `d = √2 h`, in the pitched frame) with the table edge `e` at pitch `q`:
+/// `(s, δ)`, `s` the distance along the bar of the crossing and `δ` the
+/// table edge's depth into the bar, from the edge's coordinates in the bar
+/// frame `R_y(−q) e`. Both edges are straight lines, crossing at right angles
+/// seen along the normal, so this is the exact minimum translation distance
+/// while no other feature is nearer.
+fn bar_crossing(q: f64, e: (f64, f64)) -> (f64, f64) {
+    let (s, z) = pitch(-q, e.0, e.1);
+    (s, z + std::f64::consts::SQRT_2 * BAR_H)
+}
+
+/// The 8 corners of the bar's collision box, world frame, at pitch `q`.
+fn bar_corners(q: f64) -> Vec<Vector3<f64>> {
+    let roll = nalgebra::UnitQuaternion::from_euler_angles(std::f64::consts::FRAC_PI_4, 0.0, 0.0);
+    (0..8)
+        .map(|k| {
+            let s = |bit: usize| if k & (1 << bit) != 0 { 1.0 } else { -1.0 };
+            let c = Vector3::new(0.5 * BAR_L, 0.0, 0.0) + roll * Vector3::new(s(0) * 0.5 * BAR_L, s(1) * BAR_H, s(2) * BAR_H);
+            let (x, z) = pitch(q, c.x, c.z);
+            Vector3::new(x, c.y, z)
+        })
+        .collect()
+}
+
+/// Checks that a sample's manifold is the fallback point alone and that it
+/// is the closed-form edge crossing: no corner of the bar inside the table,
+/// one point, depth `δ − ε` (the fallback's tolerance; a vertex point has
+/// none), normal the bar's local +z `(sin q, 0, cos q)`, point on the bar's
+/// lowest edge at `s`. Returns the depth.
+fn assert_bar_fallback(x: &Sample, e: (f64, f64)) -> f64 {
+    let q = x.y[0];
+    let inside = |v: &Vector3<f64>| v.x < e.0 && v.x > e.0 - 1.0 && v.z < e.1 && v.z > e.1 - 0.2 && v.y.abs() < 0.5;
+    let corners_in = bar_corners(q).iter().filter(|v| inside(v)).count();
+    assert_eq!(corners_in, 0, "t {}: a corner of the bar is inside the table", x.t);
+    assert_eq!(x.contacts.len(), 1, "t {}: manifold {:?}", x.t, x.contacts);
+    let c = &x.contacts[0];
+    let eps = sinew_contact::FALLBACK_TOLERANCE * 0.5 * BAR_L;
+    let (s, delta) = bar_crossing(q, e);
+    // Parry's GJK/EPA on two boxes converges to round-off here (the CSO is a
+    // polytope); 1e-12 m is round-off at the 0.1 m scale.
+    assert!((c.depth - (delta - eps)).abs() < 1e-12, "t {}: depth {:.15e} vs closed form δ − ε = {:.15e}", x.t, c.depth, delta - eps);
+    assert!((c.normal - Vector3::new(q.sin(), 0.0, q.cos())).norm() < 1e-9, "t {}: normal {:?}", x.t, c.normal);
+    let (px, pz) = pitch(q, s, -std::f64::consts::SQRT_2 * BAR_H);
+    assert!((c.point - Vector3::new(px, 0.0, pz)).norm() < 1e-9, "t {}: point {:?}, edge crossing ({px}, 0, {pz})", x.t, c.point);
+    c.depth
+}
+
+/// The swinging bar's lowest edge strikes the table's edge crosswise at
+/// `s = 0.3 m` (three quarters along the bar) when `q = 0.3 rad`: both ends'
+/// corners are outside the table (the tip beyond its side face, the pivot end
+/// above its top), so the bar is held by the fallback point alone — which
+/// this checks at every sample in contact against the closed-form crossing.
+///
+/// Elastic (c = 0, μ = 0): the edge-edge depth is a smooth function of q and
+/// the fallback's point lies on the line of action of its gradient (the
+/// common normal of the two edges), so the fallback force is the gradient of
+/// `k δ_f^{n+1}/(n+1)` (`δ_f = δ − ε`, a constant shift) and total energy
+/// (kinetic + gravity + `Energy.contact`) must be conserved through the
+/// four impacts of 1 s. Dissipative (restitution 0.5, friction): energy must
+/// never increase, and the bar comes to rest on the table edge at the pitch where
+/// the contact moment `k (δ(q) − ε)ⁿ s(q)` balances the weight's
+/// `m g (L/2) cos q` — solved here by bisection from the closed-form
+/// crossing, independent of the detection code.
+#[test]
+fn bar_edge_across_table_edge_is_carried_by_the_fallback_point() {
+    let m = 1.0;
+    let model = swinging_bar(m);
+    let (s_c, q_c) = (0.3, 0.3);
+    let e = pitch(q_c, s_c, -std::f64::consts::SQRT_2 * BAR_H);
+    let k = 1.0e6;
+    let elastic = ContactParams { stiffness: k, exponent: 1.5, dissipation: 0.0, static_friction: 0.0, dynamic_friction: 0.0, transition_velocity: 0.01 };
+    // Released horizontal, at rest.
+    let y0 = state(&[0.0], &[0.0]);
+
+    // Elastic.
+    let (s, stats) = simulate_with_stats(&model, &[bar_table(e, elastic)], &y0, &grid(1.0, 1e-4), 1e-10, 1e-13, 1e-3);
+    assert!(s.iter().all(|x| x.y.iter().all(|v| v.is_finite()) && x.energy.total().is_finite()), "NaN in the elastic run");
+    let in_contact: Vec<&Sample> = s.iter().filter(|x| !x.contacts.is_empty()).collect();
+    let depth_max = in_contact.iter().map(|x| assert_bar_fallback(x, e)).fold(0.0, f64::max);
+    let episodes = s.windows(2).filter(|w| w[0].contacts.is_empty() && !w[1].contacts.is_empty()).count();
+    let energies: Vec<f64> = s.iter().map(|x| x.energy.total()).collect();
+    let scale = s.iter().map(|x| x.energy.kinetic).fold(0.0, f64::max);
+    let ec_max = s.iter().map(|x| x.energy.contact).fold(0.0, f64::max);
+    let drift = energies.iter().map(|v| (v - energies[0]).abs()).fold(0.0, f64::max);
+    let gain = energies.iter().map(|v| v - energies[0]).fold(f64::NEG_INFINITY, f64::max);
+    let f_max = in_contact.iter().map(|x| x.contacts[0].normal_force).fold(0.0, f64::max);
+    println!(
+        "bar, elastic: {episodes} impacts, {} samples in contact (all the fallback point alone), max depth {depth_max:.4e} m, peak F_n {f_max:.2} N; \
+         max kinetic {scale:.6} J, max contact energy {ec_max:.6} J; |ΔE_total| max {drift:.3e} J ({:.2e} relative), max gain {gain:.3e} J; \
+         {} steps, {} rejected",
+        in_contact.len(),
+        drift / scale,
+        stats.accepted_steps,
+        stats.rejected_steps
+    );
+    assert!(episodes >= 2, "expected repeated impacts in 1 s (four), saw {episodes}");
+    // The fallback stores a real share of the energy at the deepest point.
+    assert!(ec_max > 0.5 * scale, "contact energy {ec_max} J of {scale} J");
+    // Conservative: the drift is the integrator's. At rtol 1e-10 BDF gains
+    // ~7e-9 J per impact (its error over the ~10 ms contact, whose stiff
+    // phase it resolves with ~100 steps); bound 1e-7 of the kinetic scale,
+    // as section 4. A fallback force that were not the gradient of its stored
+    // energy (a point off the line of action, a normal off the edges' common
+    // normal, a depth inconsistent with Energy.contact) would leave an
+    // rtol-independent residual of O(δ/L) ≈ 1e-2 of the contact energy, so
+    // the same run at rtol 1e-11 must drift clearly less (measured 8.5×
+    // less; bound 3×).
+    assert!(drift < 1e-7 * scale, "energy drift {drift:e} J of {scale} J");
+    let s_fine = simulate(&model, &[bar_table(e, elastic)], &y0, &grid(1.0, 1e-4), 1e-11, 1e-14, 1e-3);
+    let e_fine: Vec<f64> = s_fine.iter().map(|x| x.energy.total()).collect();
+    let drift_fine = e_fine.iter().map(|v| (v - e_fine[0]).abs()).fold(0.0, f64::max);
+    println!("bar, elastic at rtol 1e-11: |ΔE_total| max {drift_fine:.3e} J ({:.1}× less than at 1e-10)", drift / drift_fine);
+    assert!(drift_fine < drift / 3.0, "energy drift {drift_fine:e} J at rtol 1e-11 vs {drift:e} J at 1e-10: not the integrator's");
+
+    // Dissipative: restitution 0.5 at 1 m/s, friction on.
+    let p = material(k, 1.5, 0.5, 1.0, 0.8, 0.6, 0.01);
+    let (s, stats) = simulate_with_stats(&model, &[bar_table(e, p)], &y0, &grid(4.0, 1e-3), 1e-10, 1e-13, 1e-3);
+    assert!(s.iter().all(|x| x.y.iter().all(|v| v.is_finite()) && x.energy.total().is_finite()), "NaN in the dissipative run");
+    for x in s.iter().filter(|x| !x.contacts.is_empty()) {
+        assert_bar_fallback(x, e);
+    }
+    let energies: Vec<f64> = s.iter().map(|x| x.energy.total()).collect();
+    // Largest rise over any earlier sample.
+    let mut running_min = f64::INFINITY;
+    let mut rise = f64::NEG_INFINITY;
+    for v in &energies {
+        rise = rise.max(v - running_min);
+        running_min = running_min.min(*v);
+    }
+    let scale = s.iter().map(|x| x.energy.kinetic).fold(0.0, f64::max);
+    let lost = energies[0] - energies.last().unwrap();
+    // Rest pitch: k (δ(q) − ε)ⁿ s(q) = m g (L/2) cos q, bisection on
+    // [q_c, q_c + 0.05] (the moment rises from 0 at first contact).
+    let eps = sinew_contact::FALLBACK_TOLERANCE * 0.5 * BAR_L;
+    let moment = |q: f64| {
+        let (s, d) = bar_crossing(q, e);
+        k * (d - eps).max(0.0).powf(1.5) * s - m * G * 0.5 * BAR_L * q.cos()
+    };
+    let (mut lo, mut hi) = (q_c, q_c + 0.05);
+    assert!(moment(lo) < 0.0 && moment(hi) > 0.0);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if moment(mid) < 0.0 { lo = mid } else { hi = mid }
+    }
+    let q_rest = 0.5 * (lo + hi);
+    // The same balance without ε, to show the test resolves the fallback's
+    // depth offset: the rest pitch differs by ≈ ε/s.
+    let (mut lo0, mut hi0) = (q_c, q_c + 0.05);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo0 + hi0);
+        let (s, d) = bar_crossing(mid, e);
+        if k * d.powf(1.5) * s < m * G * 0.5 * BAR_L * mid.cos() { lo0 = mid } else { hi0 = mid }
+    }
+    let q_rest_no_eps = 0.5 * (lo0 + hi0);
+    let (s_rest, d_rest) = bar_crossing(q_rest, e);
+    let late = || s.iter().filter(|x| x.t >= 3.0);
+    let q_err = late().map(|x| (x.y[0] - q_rest).abs()).fold(0.0, f64::max);
+    let last = s.last().unwrap();
+    let f_rest = m * G * 0.5 * BAR_L * q_rest.cos() / s_rest;
+    println!(
+        "bar, dissipative: energy lost {lost:.6} J of {scale:.6} J, largest rise over an earlier sample {rise:.3e} J; rest pitch {q_rest:.12} rad \
+         (depth δ − ε = {:.6e} m, crossing at s = {s_rest:.6} m, F_n {f_rest:.6} N); max |q − q_rest| over [3, 4] s {q_err:.3e} rad; F_n(4 s) {:.9} N; \
+         {} steps, {} rejected; without ε the rest pitch would be {:.3e} rad smaller",
+        d_rest - eps,
+        last.contacts[0].normal_force,
+        stats.accepted_steps,
+        stats.rejected_steps,
+        q_rest - q_rest_no_eps
+    );
+    // Hunt–Crossley damping (−3/2 c k δⁿ δ̇² ≤ 0) and friction only remove
+    // energy, and the fallback force is conservative here (above): no
+    // increase beyond the integrator's error, 1e-9 of the energy scale (10×
+    // the rtol, as the elastic drift measured shows the error level).
+    assert!(rise < 1e-9 * scale, "energy rose by {rise:e} J");
+    assert!(lost > 0.5 * scale, "the bar should have lost most of its energy, lost {lost} J of {scale}");
+    // Settled: decay rate of the rocking mode ≈ 1.5 c F_n s²/(2 I) + friction
+    // ≈ 8 1/s, so by 3 s the bounce (1e-2 rad) is below e^{−24}: what is left
+    // is the integrator's error (atol 1e-13 rad). Bound 1e-10 rad.
+    assert!(q_err < 1e-10, "rest pitch off by {q_err:e} rad (closed form {q_rest})");
+    assert!(q_rest - q_rest_no_eps > 1e3 * 1e-10, "the ε offset must be resolved by the bound above");
+    // At rest friction is zero (no slip) and the normal force carries the
+    // weight's moment: F_n error = n × the depth error over δ ≤ 1.5 × (0.3 m ×
+    // 1e-10 rad)/3.4e-4 m ≈ 1.3e-7 relative; bound 1e-6.
+    assert!((last.contacts[0].normal_force - f_rest).abs() < 1e-6 * f_rest, "F_n {} vs {f_rest}", last.contacts[0].normal_force);
+}
+
+
+/// A ridge: a box (half extents 0.1, 0.3, 0.1) pitched 45° about y, so its
+/// top is an edge along y, the line `x = 0, z = 0`.
+fn ridge(params: ContactParams) -> EnvObject {
+    EnvObject {
+        name: "ridge".into(),
+        pose: pose_from_xyz_rpy([0.0, 0.0, -0.1 * std::f64::consts::SQRT_2], [0.0, std::f64::consts::FRAC_PI_4, 0.0]),
+        shape: Shape::Box { half_extents: Vector3::new(0.1, 0.3, 0.1) },
+        params,
+    }
+}
+
+/// Static edge contacts by hand: on a vertical slider (held from rotating),
+/// a capsule lying along x across the ridge (its side on the edge) and the
+/// rolled box (its lowest edge along x, crossing the ridge's edge at right
+/// angles), each centred over the ridge. Both ends of the capsule and all
+/// corners of the box are clear of the ridge's 45° faces, so the fallback
+/// point carries the whole weight: it is vertical by symmetry, and the body
+/// rests where `k (δ − ε)ⁿ = m g`, i.e. its lowest surface point at
+/// `−δ = −((m g/k)^{1/n} + ε)` (`ε` = `FALLBACK_TOLERANCE` × the shape's size).
+#[test]
+fn capsule_and_box_edge_rest_on_a_ridge_at_the_hand_computed_depth() {
+    let (m, k, n) = (0.42, 2.0e5, 1.5);
+    let (r, len) = (0.025, 0.13);
+    let h = Vector3::new(0.1, 0.03, 0.03);
+    let iyy = m * (len * len / 12.0 + r * r / 4.0);
+    let capsule = format!(r#"<collision><origin xyz="0 0 0" rpy="0 {} 0"/><geometry><capsule radius="{r}" length="{len}"/></geometry></collision>"#, std::f64::consts::FRAC_PI_2);
+    let bar = format!(
+        r#"<collision><origin xyz="0 0 0" rpy="{} 0 0"/><geometry><box size="{} {} {}"/></geometry></collision>"#,
+        std::f64::consts::FRAC_PI_4,
+        2.0 * h.x,
+        2.0 * h.y,
+        2.0 * h.z
+    );
+    let p = material(k, n, 0.5, 1.0, 0.8, 0.6, 0.01);
+    let w = m * G;
+    let delta = (w / k).powf(1.0 / n);
+    // (label, collision, height of the lowest surface point above the body origin, ε)
+    let cases = [
+        ("capsule across the ridge", capsule, r, sinew_contact::FALLBACK_TOLERANCE * (0.5 * len + r)),
+        ("box edge across the ridge", bar, std::f64::consts::SQRT_2 * h.z, sinew_contact::FALLBACK_TOLERANCE * h.amax()),
+    ];
+    for (label, collision, below, eps) in cases {
+        let model = carried_body("on_ridge", &[("prismatic", "0 0 1")], m, [0.5 * m * r * r, iyy, iyy], 0.0, &collision);
+        let z_rest = below - delta - eps;
+        let y0 = state(&[below + 2e-3], &[0.0]);
+        let (s, stats) = simulate_with_stats(&model, &[ridge(p)], &y0, &grid(4.0, 1e-3), 1e-10, 1e-13, 1e-3);
+        let late = || s.iter().filter(|x| x.t >= 3.0);
+        let z_err = late().map(|x| (x.y[0] - z_rest).abs()).fold(0.0, f64::max);
+        let last = s.last().unwrap();
+        let energies: Vec<f64> = s.iter().map(|x| x.energy.total()).collect();
+        let mut running_min = f64::INFINITY;
+        let mut rise = f64::NEG_INFINITY;
+        for v in &energies {
+            rise = rise.max(v - running_min);
+            running_min = running_min.min(*v);
+        }
+        println!(
+            "{label}: rests at z − z_rest = {z_err:.3e} m over [3, 4] s (δ = {delta:.9e} m, ε = {eps:.2e} m); F_n {:.12} N (m g {w:.12}); \
+             depth {:.12e} m; largest energy rise {rise:.3e} J; {} steps",
+            last.contacts.iter().map(|c| c.normal_force).sum::<f64>(),
+            last.contacts.first().map_or(f64::NAN, |c| c.depth),
+            stats.accepted_steps
+        );
+        // The fallback alone: one point, vertical, below the body's centre.
+        assert!(s.iter().filter(|x| !x.contacts.is_empty()).all(|x| x.contacts.len() == 1), "{label}: more than one contact point");
+        let c = &last.contacts[0];
+        assert!((c.normal - Vector3::z()).norm() < 1e-9, "{label}: normal {:?}", c.normal);
+        assert!((c.point - Vector3::new(0.0, 0.0, last.y[0] - below)).norm() < 1e-9, "{label}: point {:?}", c.point);
+        // Its depth is the closed-form δ_p = below − z less ε (GJK/EPA converges to round-off here).
+        assert!((c.depth - (below - last.y[0] - eps)).abs() < 1e-12, "{label}: depth {} vs closed form {}", c.depth, below - last.y[0] - eps);
+        // Settled (heave decay (3/4) c g ≈ 7 1/s: e^{−21} of a mm by 3 s) to the
+        // integrator's error; 1e-11 m as the sphere's rest height in section 1.
+        // ε (≈ 1e-7 m) is 1e4 times that, so the check sees the fallback's offset.
+        assert!(z_err < 1e-11, "{label}: rest height off by {z_err:e} m (closed form {z_rest})");
+        assert!((c.normal_force - w).abs() < 1e-7 * w, "{label}: F_n {} vs m g {w}", c.normal_force);
+        // Damped and conservative otherwise: energy never rises beyond the
+        // integrator's error (1e-9 of the drop energy m g 2 mm ≈ 8e-3 J).
+        assert!(rise < 1e-11, "{label}: energy rose by {rise:e} J");
+    }
+}
+
+/// A capsule lying across the table's edge, its centre of mass over the top
+/// (a see-saw on a vertical slider and a pitch hinge, elastic, frictionless):
+/// it rests on its end over the table (a vertex point) and on the edge (the
+/// fallback point), together — the *mixed* case. There the fallback's depth
+/// `δ_f = δ_p − δ_v − ε` depends on the end's depth δ_v, but its force acts
+/// at the edge only, so it is not the gradient of `Energy.contact`: along any
+/// motion `d(E_total)/dt = −k δ_fⁿ dδ_v/dt` exactly (the term of
+/// `∇ k δ_f^{n+1}/(n+1)` that no force applies). This checks that balance —
+/// that the documented term is the only leak — and measures the energy it
+/// injects; with dissipation on, what is left after it, `D(t) = W(t) −
+/// (E(t) − E(0))`, must never decrease.
+///
+/// Measured (`--nocapture`): elastic, the leak moves Σ|dW| ≈ 0.33 J in and
+/// out over 2 s, 40× the 8.4e-3 J drop energy, and total energy rises by up
+/// to 3.0e-2 J; `E − E0 − W` stays below 5.3e-6 J. With restitution 0.5 and
+/// friction, energy still rises by up to 6.7e-3 J (0.8× the drop energy)
+/// and the capsule does not come to rest: from 0.5 s on it keeps rocking on
+/// the edge (kinetic energy up to 1.35e-3 J, |φ̇| up to 0.72 rad/s), the
+/// injection balancing the damping. That is the fallback's known
+/// limitation (`docs/contact.md`, "Energy"), not asserted here: a
+/// conservative fix would remove it and this test's `w_var` premise.
+/// Without friction the damped capsule settles on both points.
+#[test]
+fn capsule_end_on_top_and_side_on_edge_leaks_only_the_documented_work() {
+    let (m, m_c, k, n, r, len) = (0.42, 0.01, 2.0e5, 1.5, 0.025, 0.2);
+    let a = 0.5 * len;
+    let iyy = m * (len * len / 12.0 + r * r / 4.0);
+    let collision = format!(r#"<collision><origin xyz="0 0 0" rpy="0 {} 0"/><geometry><capsule radius="{r}" length="{len}"/></geometry></collision>"#, std::f64::consts::FRAC_PI_2);
+    let model = carried_body("seesaw", &[("prismatic", "0 0 1"), ("revolute", "0 1 0")], m, [0.5 * m * r * r, iyy, iyy], m_c, &collision);
+    // Table top z = 0, edge x = 0.05: the centre (x = 0) and the −x end are over the top, the +x end 0.05 m beyond the edge.
+    let table = |params: ContactParams| EnvObject {
+        name: "table".into(),
+        pose: pose_from_xyz_rpy([0.05 - 0.5, 0.0, -0.02], [0.0; 3]),
+        shape: Shape::Box { half_extents: Vector3::new(0.5, 0.4, 0.02) },
+        params,
+    };
+    let elastic = ContactParams { stiffness: k, exponent: n, dissipation: 0.0, static_friction: 0.0, dynamic_friction: 0.0, transition_velocity: 0.01 };
+    let damped = material(k, n, 0.5, 1.0, 0.8, 0.6, 0.01);
+    // Dropped level from 2 mm: E_drop = (m + m_c) g 2 mm.
+    let e_drop = (m + m_c) * G * 2e-3;
+    let y0 = state(&[r + 2e-3, 0.0], &[0.0, 0.0]);
+    let damped_frictionless = material(k, n, 0.5, 1.0, 0.0, 0.0, 0.01);
+    for (label, params, t_end) in [("elastic", elastic, 2.0), ("restitution 0.5, friction", damped, 3.0), ("restitution 0.5, no friction", damped_frictionless, 3.0)] {
+        let s = simulate(&model, &[table(params)], &y0, &grid(t_end, 1e-4), 1e-10, 1e-13, 1e-3);
+        assert!(s.iter().all(|x| x.y.iter().all(|v| v.is_finite())), "{label}: NaN");
+        // (δ_v, δ_f) per sample: the −x end's point lies below that end, the fallback at the edge.
+        let split = |x: &Sample| {
+            let x_end = -a * x.y[1].cos();
+            let (mut dv, mut df) = (0.0, 0.0);
+            for c in &x.contacts {
+                if (c.point.x - x_end).abs() < 1e-6 { dv = c.depth } else { df = c.depth }
+            }
+            (dv, df)
+        };
+        let (mut w, mut w_var, mut mixed, mut worst, mut d_drop, mut d_max) = (0.0f64, 0.0f64, 0, 0.0f64, 0.0f64, f64::NEG_INFINITY);
+        let e0 = s[0].energy.total();
+        let mut rise = f64::NEG_INFINITY;
+        let mut running_min = e0;
+        for pair in s.windows(2) {
+            assert!(pair[1].contacts.len() <= 2, "{label}: the +x end touched: {:?}", pair[1].contacts);
+            let ((v0, f0), (v1, f1)) = (split(&pair[0]), split(&pair[1]));
+            // Trapezoid rule for −∫ k δ_fⁿ dδ_v.
+            let dw = -k * 0.5 * (f0.powf(n) + f1.powf(n)) * (v1 - v0);
+            w += dw;
+            w_var += dw.abs();
+            mixed += usize::from(v1 > 0.0 && f1 > 0.0);
+            let e = pair[1].energy.total();
+            rise = rise.max(e - running_min);
+            running_min = running_min.min(e);
+            let dissipated = w - (e - e0);
+            worst = worst.max((e - e0 - w).abs());
+            d_max = d_max.max(dissipated);
+            d_drop = d_drop.max(d_max - dissipated);
+        }
+        let last = s.last().unwrap();
+        // Motion left at the end: the damped run does not come to rest (below).
+        let late = || s.iter().filter(|x| x.t >= t_end - 0.5);
+        let (ke_late, rate_late) = (late().map(|x| x.energy.kinetic).fold(0.0, f64::max), late().map(|x| x.y[3].abs()).fold(0.0, f64::max));
+        println!(
+            "see-saw, {label}: {mixed} of {} samples mixed (end + fallback); fallback work W = {w:.6e} J (Σ|dW| {w_var:.4e} J, drop energy {e_drop:.4e} J); \
+             E(end) − E(0) = {:.6e} J; max |E − E0 − W| {worst:.3e} J; largest energy rise {rise:.3e} J; largest decrease of D = W − ΔE {d_drop:.3e} J; \
+             over the last 0.5 s max kinetic energy {ke_late:.3e} J, max |φ̇| {rate_late:.3e} rad/s",
+            s.len(),
+            last.energy.total() - e0,
+        );
+        assert!(mixed > 1000, "{label}: the run should spend time in the mixed regime ({mixed} samples)");
+        // The leak is real and large: more than 10 % of the drop energy moved.
+        assert!(w_var > 0.1 * e_drop, "{label}: fallback work {w_var} J");
+        // Trapezoid error of W at Δt = 1e-4 s over contact oscillations of
+        // ~50 ms (relative (ωΔt)²/12 ≈ 1e-5 per cycle, plus the kinks where a
+        // point enters) and the integrator's (rtol 1e-10): 1e-3 of Σ|dW|.
+        if params.dissipation == 0.0 {
+            assert!(worst < 1e-3 * w_var, "{label}: E − E0 − W = {worst:e} J, beyond the documented leak (Σ|dW| {w_var:e})");
+        } else {
+            assert!(d_drop < 1e-3 * w_var, "{label}: energy beyond the documented leak grew by {d_drop:e} J");
+        }
     }
 }

@@ -44,8 +44,8 @@ pub struct ContactPoint {
     /// Index into the environment objects given to [`ContactWorld::new`].
     pub object: usize,
     /// Point of the body surface inside the object, world frame [m]: a
-    /// candidate vertex moved by its radius against the normal, or parry's
-    /// deepest point for the fallback.
+    /// candidate vertex moved by its radius against the normal, or the
+    /// pair's deepest point for the fallback.
     pub point: Vector3<f64>,
     /// Unit normal, world frame: the direction the environment pushes the body.
     pub normal: Vector3<f64>,
@@ -156,22 +156,39 @@ impl ContactWorld {
     /// segment or box is at a vertex) and for a sphere against anything. For
     /// a capsule or box against another object the deepest point can lie
     /// between vertices (a box edge across a table edge, a capsule across a
-    /// box edge). Then parry's single deepest point (`query::contact`, depth
-    /// `δ_p`) is added with the depth `δ_f = δ_p − max(0, max_i δ_i) − ε`
-    /// when that is positive, `ε` = [`FALLBACK_TOLERANCE`] × the shape's
-    /// size (absorbs the GJK/EPA error so that a flat contact the vertices
-    /// already describe does not gain a spurious point). Cylinders, body
-    /// meshes (convex hulls) and boxes against meshes have no candidates and
-    /// get parry's deepest point with its full depth, as before.
+    /// box edge). Then the pair's single deepest point (depth `δ_p`, the
+    /// minimum translation distance) is added with the depth
+    /// `δ_f = δ_p − max(0, max_i δ_i) − ε` when that is positive, `ε` =
+    /// [`FALLBACK_TOLERANCE`] × the shape's size (absorbs the GJK/EPA error so
+    /// that a flat contact the vertices already describe does not gain a
+    /// spurious point). For a box against a box object the deepest point is
+    /// found by the separating-axis theorem (exact; parry's EPA could stop on
+    /// a wrong face when two level edges cross at right angles, see
+    /// `box_box_penetration`), otherwise by parry's `query::contact`
+    /// (GJK/EPA). Cylinders, body meshes (convex hulls) and boxes against
+    /// meshes have no candidates and get parry's deepest point with its full
+    /// depth, as before.
     ///
     /// **Continuity.** Candidate depths are continuous in the pose (signed
     /// distance is 1-Lipschitz) and a candidate enters or leaves the set
     /// only at δ = 0, so the summed force `Σ k δ^n` is continuous. The
     /// fallback depth is continuous too (δ_p is continuous, and so is the max
-    /// of the vertex depths), but its point and normal are parry's deepest
-    /// feature, which can jump when the deepest feature changes; it is not
-    /// the gradient of a potential, so a fallback contact is not exactly
-    /// conservative. See `docs/contact.md`.
+    /// of the vertex depths), but its point and normal are those of the
+    /// deepest feature, which can jump when the deepest feature changes.
+    ///
+    /// **Energy.** Alone (no candidate in contact), the fallback force is the
+    /// gradient of its stored energy `k δ_f^{n+1}/(n+1)` wherever the deepest
+    /// feature is unique (ε is a constant shift, and the point lies on the
+    /// line of action of `∇δ_p`): a bar's edge striking a table edge, elastic,
+    /// conserves total energy to the integrator's error (`tests/contact.rs`
+    /// §7). With candidates in contact it is not: `δ_f` falls as the deepest
+    /// candidate's depth `δ_v` rises, but no force acts along `∇δ_v`, so an
+    /// elastic, frictionless motion changes the total energy (kinetic +
+    /// potentials + `Σ k δ^{n+1}/(n+1)`) at the rate `−k δ_fⁿ dδ_v/dt`. A
+    /// capsule with one end on a table top and its side on the table's edge
+    /// gains up to several times its drop energy that way, and with
+    /// restitution 0.5 and friction it keeps rocking instead of coming to
+    /// rest. See `docs/contact.md`.
     ///
     /// Errors: `poses.len()` differs from the number of body shapes, a pose is
     /// not finite, or parry has no query for a pair (then `out` is left
@@ -243,11 +260,18 @@ impl ContactWorld {
                     continue;
                 }
                 let eps = if use_vertices { core.as_ref().map_or(0.0, |c| FALLBACK_TOLERANCE * c.size) } else { 0.0 };
-                let c = query::contact(epose, eg.shape.as_ref(), &pose, g.shape.as_ref(), 0.0).map_err(|_| unsupported())?;
-                if let Some(c) = c {
-                    let depth = -c.dist - max_vertex_depth - eps;
+                // Box against box: the separating-axis theorem, exact (parry's EPA can stop
+                // on a wrong face of the Minkowski difference, see `box_box_penetration`).
+                let deepest = match (&self.body_shapes[i].shape, &env.shape) {
+                    (Shape::Box { half_extents: hb }, Shape::Box { half_extents: ha }) => box_box_penetration(&env.pose, ha, iso, hb),
+                    _ => query::contact(epose, eg.shape.as_ref(), &pose, g.shape.as_ref(), 0.0)
+                        .map_err(|_| unsupported())?
+                        .map(|c| (-c.dist, to_na(c.point2), to_na(c.normal1).normalize())),
+                };
+                if let Some((penetration, point, normal)) = deepest {
+                    let depth = penetration - max_vertex_depth - eps;
                     if depth > 0.0 {
-                        out.push(ContactPoint { shape: i, object: j, point: to_na(c.point2), normal: to_na(c.normal1).normalize(), depth });
+                        out.push(ContactPoint { shape: i, object: j, point, normal, depth });
                     }
                 }
             }
@@ -257,12 +281,103 @@ impl ContactWorld {
     }
 }
 
+/// Penetration of box `b` (world pose `pose_b`, half extents `hb`) into box `a`
+/// by the separating-axis theorem: `(depth, point, normal)` with `depth > 0`
+/// the minimum translation distance, `normal` the unit direction (from `a`
+/// to `b`) along which moving `b` by `depth` separates them, and `point` on
+/// `b`'s surface; `None` when they do not overlap.
+///
+/// For two convex polyhedra the minimum translation distance is attained on
+/// a face normal of either or on the cross product of an edge of each (the
+/// faces of their Minkowski difference), so the minimum of the 15 projection
+/// overlaps `r_a(L) + r_b(L) − |L·(c_b − c_a)|` is exact, and continuous in
+/// the poses (a minimum of continuous functions). Parry's GJK/EPA, used for
+/// other pairs, can terminate on a wrong face when the Minkowski difference
+/// has nearly coplanar faces (two boxes' edges crossing at right angles,
+/// both level: ~10 % of poses gave a depth 14 % short with a tilted normal),
+/// which made the fallback force jump and the integrator fail.
+///
+/// The point: for a face axis of `a`, the middle of `b`'s feature deepest
+/// along −normal (its corner, or the middle of its edge or face parallel to
+/// that face); for a face axis of `b`, the middle of `a`'s feature deepest
+/// along +normal, moved by `depth` onto `b`'s face; for an edge pair, the
+/// closest point of `b`'s edge to `a`'s edge. Face axes win ties.
+fn box_box_penetration(pose_a: &Isometry3<f64>, ha: &Vector3<f64>, pose_b: &Isometry3<f64>, hb: &Vector3<f64>) -> Option<(f64, Vector3<f64>, Vector3<f64>)> {
+    let axes = |p: &Isometry3<f64>| {
+        let r = p.rotation.to_rotation_matrix().into_inner();
+        [r.column(0).into_owned(), r.column(1).into_owned(), r.column(2).into_owned()]
+    };
+    let (a, b) = (axes(pose_a), axes(pose_b));
+    let (ca, cb) = (pose_a.translation.vector, pose_b.translation.vector);
+    let d = cb - ca;
+    let radius = |l: &Vector3<f64>, ax: &[Vector3<f64>; 3], h: &Vector3<f64>| (0..3).map(|i| h[i] * l.dot(&ax[i]).abs()).sum::<f64>();
+    // Round-off margin for ties between a face axis and an edge axis equal to it.
+    let tie = 1e-12 * (ha.amax() + hb.amax());
+    let mut best: Option<(f64, Vector3<f64>, usize)> = None;
+    for k in 0..15 {
+        let l = match k {
+            0..=2 => a[k],
+            3..=5 => b[k - 3],
+            _ => {
+                let c = a[(k - 6) / 3].cross(&b[(k - 6) % 3]);
+                let norm = c.norm();
+                if norm < 1e-9 {
+                    continue; // parallel edges: their axes are face axes already
+                }
+                c / norm
+            }
+        };
+        let s = l.dot(&d);
+        let overlap = radius(&l, &a, ha) + radius(&l, &b, hb) - s.abs();
+        if overlap <= 0.0 {
+            return None;
+        }
+        if best.is_none_or(|(o, _, _)| overlap < o - tie) {
+            best = Some((overlap, if s < 0.0 { -l } else { l }, k));
+        }
+    }
+    let (depth, n, k) = best?;
+    // Middle of the feature of a box deepest along `dir` (components whose
+    // axis is perpendicular to `dir` left at the centre).
+    let support = |c: &Vector3<f64>, ax: &[Vector3<f64>; 3], h: &Vector3<f64>, dir: &Vector3<f64>| {
+        let mut p = *c;
+        for i in 0..3 {
+            let t = dir.dot(&ax[i]);
+            if t.abs() > 1e-9 {
+                p += h[i] * t.signum() * ax[i];
+            }
+        }
+        p
+    };
+    let point = match k {
+        0..=2 => support(&cb, &b, hb, &-n),
+        3..=5 => support(&ca, &a, ha, &n) - depth * n,
+        _ => {
+            // Closest points of the lines pa + s ea and pb + t eb (the supporting edges).
+            let (i, j) = ((k - 6) / 3, (k - 6) % 3);
+            let (ea, eb) = (a[i], b[j]);
+            let (pa, pb) = (support(&ca, &a, ha, &n), support(&cb, &b, hb, &-n));
+            let w = pa - pb;
+            let c = ea.dot(&eb);
+            let s = ((c * eb.dot(&w) - ea.dot(&w)) / (1.0 - c * c)).clamp(-ha[i], ha[i]);
+            let t = (eb.dot(&w) + c * s).clamp(-hb[j], hb[j]);
+            pb + t * eb
+        }
+    };
+    Some((depth, point, n))
+}
+
 /// Relative tolerance of the fallback point (see [`ContactWorld::detect`]):
 /// the fallback depth is reduced by this times the body shape's size (its
 /// largest half extent, or capsule half length + radius), so GJK/EPA
 /// round-off on a contact the vertex candidates already describe adds no
-/// point. 1e-6 × a 0.1 m shape = 0.1 µm, far below contact depths of
-/// interest (a force error ≤ k ε^n, 3e-6 N at k = 1e5, n = 1.5).
+/// point. 1e-6 × a 0.1 m shape = ε = 0.1 µm.
+///
+/// It is a constant shift of the fallback depth: a body carried by the
+/// fallback alone rests ε deeper than `(W/k)^{1/n}` (measured in
+/// `tests/contact.rs` §7), and at a given pose its force is `k (δ_p − ε)ⁿ`,
+/// short of `k δ_pⁿ` by ≈ `n k δ_p^{n−1} ε`, i.e. `n ε/δ_p` relative (2e-4 at
+/// δ_p = 0.75 mm, ε = 0.1 µm, n = 1.5).
 pub const FALLBACK_TOLERANCE: f64 = 1e-6;
 
 #[derive(Debug, Clone, Copy, PartialEq)]

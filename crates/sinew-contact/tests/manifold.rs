@@ -7,8 +7,10 @@
 //! (`r − n̂·(v − o)`), computed from the same rotation as the test's, so they
 //! are checked to 1e-12 m (round-off at 0.1 m scale). Against a box they are
 //! parry's point projection onto the cuboid (clamping, no iteration): also
-//! 1e-12 m. The fallback point goes through GJK/EPA and is reduced by
-//! `FALLBACK_TOLERANCE` × size: 1e-6 m plus that reduction.
+//! 1e-12 m. The fallback point goes through GJK/EPA (capsule against a box)
+//! or, box against box, the separating-axis theorem (exact: 1e-12 m), and is
+//! reduced by `FALLBACK_TOLERANCE` × size: 1e-6 m plus that reduction for
+//! GJK/EPA.
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use sinew_contact::{pose_from_xyz_rpy, BodyShape, ContactParams, ContactPoint, ContactWorld, EnvObject, Shape, FALLBACK_TOLERANCE};
@@ -272,4 +274,102 @@ fn box_edge_across_table_edge_gets_the_fallback_point() {
     .unwrap();
     assert!((c[0].depth - (-p.dist - eps)).abs() < 1e-15, "fallback depth {} vs parry {} − ε", c[0].depth, -p.dist);
     assert!(c[0].depth > 0.0 && c[0].normal.z > 0.5, "{:?}", c[0]);
+}
+
+/// Box against box goes through the separating-axis theorem, not GJK/EPA.
+/// Two level edges crossing at right angles — the rolled box's lowest edge
+/// (along x) on a ridge (a box pitched 45°, its top edge along y) — make the
+/// Minkowski difference nearly degenerate there, and parry's EPA stopped on a
+/// wrong face for ~11 % of the heights of this scan (depth 1.04e-4 m short of
+/// 7.5e-4 m, normal tilted to (−0.45, −0.15, 0.88)), which made the fallback
+/// force jump and a box resting there fail the integration (step-size
+/// underflow, `tests/contact.rs` §7). Now every height gives the closed form:
+/// one point, depth `√2 h − z − ε`, normal +z, at the edge crossing.
+#[test]
+fn box_edge_crossing_a_ridge_edge_gets_the_exact_depth_at_every_height() {
+    let h = Vector3::new(0.1, 0.03, 0.03);
+    let ridge = env(
+        "ridge",
+        pose_from_xyz_rpy([0.0, 0.0, -0.1 * std::f64::consts::SQRT_2], [0.0, std::f64::consts::FRAC_PI_4, 0.0]),
+        Shape::Box { half_extents: Vector3::new(0.1, 0.3, 0.1) },
+    );
+    let mut w = ContactWorld::new(vec![body(Shape::Box { half_extents: h })], vec![ridge]).unwrap();
+    let eps = FALLBACK_TOLERANCE * h.amax();
+    let below = std::f64::consts::SQRT_2 * h.z;
+    let rot = UnitQuaternion::from_euler_angles(std::f64::consts::FRAC_PI_4, 0.0, 0.0);
+    for i in 0..20_000 {
+        let depth = 6.5e-4 + 1e-8 * i as f64;
+        let c = detect1(&mut w, Isometry3::from_parts(Translation3::new(0.0, 0.0, below - depth), rot));
+        assert_eq!(c.len(), 1, "depth {depth}: {c:?}");
+        // Closed form to round-off at the 0.1 m scale.
+        assert!((c[0].depth - (depth - eps)).abs() < 1e-12, "depth {depth}: got {:.15e}, closed form {:.15e}", c[0].depth, depth - eps);
+        assert!((c[0].normal - Vector3::z()).norm() < 1e-12, "depth {depth}: normal {:?}", c[0].normal);
+        assert!((c[0].point - Vector3::new(0.0, 0.0, -depth)).norm() < 1e-12, "depth {depth}: point {:?}", c[0].point);
+    }
+}
+
+/// The separating-axis depth, normal and point of box-against-box agree with
+/// parry's GJK/EPA where EPA converges (generic poses: no coplanar faces of
+/// the Minkowski difference): a box at 60 orientations and heights over the
+/// table's edges and corner, from shallow to deep. The fallback depth is
+/// compared through its definition `δ_f = δ_p − max_i δ_i − ε`, with the
+/// corners' depths computed here (distance to the nearest face of the
+/// table); the vertex points come first.
+#[test]
+fn box_box_fallback_agrees_with_parry_on_generic_poses() {
+    use sinew_contact::rapier3d_f64::glamx::DVec3;
+    use sinew_contact::rapier3d_f64::parry::{query, shape::Cuboid};
+    let h = Vector3::new(0.1, 0.04, 0.03);
+    let (t_pose, t_half) = (Isometry3::translation(0.0, 0.0, -0.02), Vector3::new(0.5, 0.4, 0.02));
+    let mut w = ContactWorld::new(vec![body(Shape::Box { half_extents: h })], vec![env("table", t_pose, Shape::Box { half_extents: t_half })]).unwrap();
+    let eps = FALLBACK_TOLERANCE * h.amax();
+    let (mut checked, mut with_fallback) = (0, 0);
+    for i in 0..60 {
+        let f = i as f64;
+        let rot = UnitQuaternion::from_euler_angles(0.37 * f + 0.1, 0.23 * f - 0.4, 0.71 * f);
+        let centre = Vector3::new(0.5 - 0.01 * (i % 7) as f64, 0.4 - 0.3 * (i % 2) as f64, 0.06 - 0.0007 * f);
+        let pose = Isometry3::from_parts(Translation3::from(centre), rot);
+        let c = detect1(&mut w, pose);
+        let parry = query::contact(
+            &sinew_contact::to_pose(&t_pose),
+            &Cuboid::new(DVec3::new(t_half.x, t_half.y, t_half.z)),
+            &sinew_contact::to_pose(&pose),
+            &Cuboid::new(DVec3::new(h.x, h.y, h.z)),
+            0.0,
+        )
+        .unwrap();
+        let Some(p) = parry.filter(|p| p.dist < 0.0) else {
+            assert!(c.is_empty(), "pose {i}: parry finds no overlap, detect gives {c:?}");
+            continue;
+        };
+        checked += 1;
+        // The corners inside the table and their depths (distance to the nearest face).
+        let corners: Vec<f64> = (0..8)
+            .filter_map(|k| {
+                let v = (pose * Point3::from(corner(&h, k))).coords;
+                let l = v - t_pose.translation.vector;
+                let d = (t_half - l.abs()).min();
+                (d > 0.0).then_some(d)
+            })
+            .collect();
+        let max_v = corners.iter().copied().fold(0.0, f64::max);
+        let expected_f = -p.dist - max_v - eps;
+        if expected_f > 1e-9 {
+            with_fallback += 1;
+            assert_eq!(c.len(), corners.len() + 1, "pose {i}: {c:?}");
+            let f = c.last().unwrap();
+            // EPA converges to ~1e-14 on generic polytopes; 1e-9 m, 1e-6 on the normal and point.
+            assert!((f.depth - expected_f).abs() < 1e-9, "pose {i}: fallback depth {} vs parry {expected_f}", f.depth);
+            assert!((f.normal - to_na(p.normal1)).norm() < 1e-6, "pose {i}: normal {:?} vs parry {:?}", f.normal, p.normal1);
+            assert!((f.point - to_na(p.point2)).norm() < 1e-6, "pose {i}: point {:?} vs parry {:?}", f.point, p.point2);
+        } else if expected_f < -1e-9 {
+            assert_eq!(c.len(), corners.len(), "pose {i}: unexpected fallback {c:?}");
+        }
+    }
+    println!("{checked} overlapping poses compared with parry, {with_fallback} with a fallback point");
+    assert!(checked >= 20 && with_fallback >= 5, "test set-up: {checked} overlapping poses, {with_fallback} with a fallback");
+}
+
+fn to_na(v: sinew_contact::rapier3d_f64::glamx::DVec3) -> Vector3<f64> {
+    Vector3::new(v.x, v.y, v.z)
 }
