@@ -600,17 +600,8 @@ fn impact_excites_the_bone_and_elastic_contact_conserves_energy() {
 #[test]
 fn rotating_arm_impact_has_the_set_restitution() {
     let (l, r, v, k, n) = (0.3, 0.02, 1.0, 1.0e8, 1.5);
-    let urdf = format!(
-        r#"<?xml version="1.0"?>
-<robot name="arm">
-  <link name="ground"/>
-  <link name="arm"><inertial><origin xyz="{l} 0 0" rpy="0 0 0"/><mass value="1.0"/><inertia ixx="1e-4" iyy="1e-4" izz="1e-4" ixy="0" ixz="0" iyz="0"/></inertial>
-    <collision><origin xyz="{l} 0 0" rpy="0 0 0"/><geometry><sphere radius="{r}"/></geometry></collision></link>
-  <joint name="pivot" type="revolute"><parent link="ground"/><child link="arm"/><origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-10" upper="10" effort="1" velocity="1"/></joint>
-</robot>
-"#
-    );
-    let model = load("name: arm\nurdf: arm.urdf\ngravity: [0.0, 0.0, 0.0]\njoint_limits: { enforce: false }\n", &urdf);
+    let sphere = format!(r#"<collision><origin xyz="{l} 0 0" rpy="0 0 0"/><geometry><sphere radius="{r}"/></geometry></collision>"#);
+    let model = pivot_body("arm", 0.0, l, 1.0, [1e-4; 3], &sphere);
     for &e in &[0.3, 0.7] {
         let p = material(k, n, e, v, 0.0, 0.0, 0.01);
         let floor = plane("floor", [0.0, 0.0, -r], [0.0; 3], p);
@@ -745,6 +736,24 @@ fn carried_body(name: &str, joints: &[(&str, &str)], m: f64, i: [f64; 3], m_c: f
     load(&format!("name: {name}\nurdf: {name}.urdf\ngravity: [0.0, 0.0, -9.81]\njoint_limits: {{ enforce: false }}\n"), &urdf)
 }
 
+/// A body `name` of mass `m` (inertia `i` about its COM, which is at `x = com_x` of its
+/// frame) carrying `collision`, on a revolute joint about y at the origin, with gravity
+/// `g_z` along z [m/s²] and the joint limits off.
+fn pivot_body(name: &str, g_z: f64, com_x: f64, m: f64, i: [f64; 3], collision: &str) -> Model {
+    let urdf = format!(
+        r#"<?xml version="1.0"?>
+<robot name="{name}">
+  <link name="ground"/>
+  <link name="{name}"><inertial><origin xyz="{com_x} 0 0" rpy="0 0 0"/><mass value="{m}"/><inertia ixx="{}" iyy="{}" izz="{}" ixy="0" ixz="0" iyz="0"/></inertial>
+    {collision}</link>
+  <joint name="pivot" type="revolute"><parent link="ground"/><child link="{name}"/><origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-10" upper="10" effort="1" velocity="1"/></joint>
+</robot>
+"#,
+        i[0], i[1], i[2]
+    );
+    load(&format!("name: {name}\nurdf: {name}.urdf\ngravity: [0.0, 0.0, {g_z:?}]\njoint_limits: {{ enforce: false }}\n"), &urdf)
+}
+
 /// A box (m = 2 kg, half extents 0.1 × 0.05 × 0.02 m) on x, y, z sliders and
 /// roll (x), pitch (y) hinges, dropped from 1 cm with a tilt of 0.05 rad roll
 /// and −0.03 rad pitch, onto a plane and onto a box table top at the same
@@ -870,19 +879,12 @@ const BAR_H: f64 = 0.015;
 fn swinging_bar(m: f64) -> Model {
     let (l, a) = (BAR_L, 2.0 * BAR_H);
     let (ixx, iyy) = (m * a * a / 6.0, m * (l * l + a * a) / 12.0);
-    let urdf = format!(
-        r#"<?xml version="1.0"?>
-<robot name="bar">
-  <link name="ground"/>
-  <link name="bar"><inertial><origin xyz="{c} 0 0" rpy="0 0 0"/><mass value="{m}"/><inertia ixx="{ixx}" iyy="{iyy}" izz="{iyy}" ixy="0" ixz="0" iyz="0"/></inertial>
-    <collision><origin xyz="{c} 0 0" rpy="{roll} 0 0"/><geometry><box size="{l} {a} {a}"/></geometry></collision></link>
-  <joint name="pivot" type="revolute"><parent link="ground"/><child link="bar"/><origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-10" upper="10" effort="1" velocity="1"/></joint>
-</robot>
-"#,
+    let collision = format!(
+        r#"<collision><origin xyz="{c} 0 0" rpy="{roll} 0 0"/><geometry><box size="{l} {a} {a}"/></geometry></collision>"#,
         c = 0.5 * l,
         roll = std::f64::consts::FRAC_PI_4,
     );
-    load("name: bar\nurdf: bar.urdf\ngravity: [0.0, 0.0, -9.81]\njoint_limits: { enforce: false }\n", &urdf)
+    pivot_body("bar", -9.81, 0.5 * l, m, [ixx, iyy, iyy], &collision)
 }
 
 /// The pitch `R_y(q)` in the xz plane: `(x, z) ↦ (x cos q + z sin q, −x sin q + z cos q)`.
