@@ -145,6 +145,8 @@ pub struct Dynamics<'m> {
     beams: Vec<BeamConsts>,
     /// Per body: the coordinates its motion depends on.
     deps: Vec<Vec<usize>>,
+    /// Per body: the joints between it and the root, nearest first.
+    ancestors: Vec<Vec<usize>>,
     /// Anchors (muscle path points first, then others added by later stages).
     anchors: Vec<Anchor>,
     /// Per anchor: the coordinates its frame depends on.
@@ -234,7 +236,8 @@ impl<'m> Dynamics<'m> {
             })
             .collect();
         let muscle_arms = (0..nm).map(|i| ArmTerm::of_muscle(model, i)).collect();
-        Dynamics { model, kc: KinConsts::new(model), beams, deps, anchors, anchor_deps, muscle_anchors, muscle_arms, muscle_consts, isotropic_inertia, contact: None, point_assembly: false, ws }
+        let ancestors = (0..model.bodies.len()).map(|b| ancestor_joints(model, b)).collect();
+        Dynamics { model, kc: KinConsts::new(model), beams, deps, ancestors, anchors, anchor_deps, muscle_anchors, muscle_arms, muscle_consts, isotropic_inertia, contact: None, point_assembly: false, ws }
     }
 
     /// Stage 4 by Gauss points on every flexible link (`true`), or, the
@@ -392,4 +395,14 @@ fn dependencies(model: &Model) -> Vec<Vec<usize>> {
         deps[k] = d;
     }
     deps
+}
+
+/// The joints between body `b` and the root, nearest first.
+fn ancestor_joints(model: &Model, mut b: usize) -> Vec<usize> {
+    let mut v = Vec::new();
+    while let Some(j) = model.bodies[b].parent_joint {
+        v.push(j);
+        b = model.joints[j].parent;
+    }
+    v
 }

@@ -17,31 +17,38 @@ impl Dynamics<'_> {
     /// the joint axis (polynomial-path muscles and passive moments act as
     /// joint torques here); the constraint moment proper is `M − τ_j a_j`.
     pub fn joint_reactions(&self, y: &[f64]) -> Vec<(Vector3<f64>, Vector3<f64>)> {
+        let mut out = Vec::new();
+        self.joint_reactions_into(y, None, &mut out);
+        out
+    }
+
+    /// [`Dynamics::joint_reactions`] into `out` (one entry per joint), only for the joints
+    /// `wanted` marks (`None`: all): a mass element or external force loads a wanted joint
+    /// only from inside its subtree, so the others' subtrees are skipped and their entries
+    /// left zero. The wanted entries are bit for bit those of [`Dynamics::joint_reactions`]
+    /// (the same terms summed in the same order).
+    pub fn joint_reactions_into(&self, y: &[f64], wanted: Option<&[bool]>, out: &mut Vec<(Vector3<f64>, Vector3<f64>)>) {
         let m = self.model;
         let udot = &self.ws.udot;
         let g = m.gravity;
-        let mut out = vec![(Vector3::zeros(), Vector3::zeros()); m.joints.len()];
+        out.clear();
+        out.resize(m.joints.len(), (Vector3::zeros(), Vector3::zeros()));
+        let wants = |j: usize| wanted.is_none_or(|w| w[j]);
         // Ancestor joints of every body (each mass element loads all of them).
-        let ancestors = |mut b: usize| {
-            let mut v = Vec::new();
-            while let Some(j) = m.bodies[b].parent_joint {
-                v.push(j);
-                b = m.joints[j].parent;
-            }
-            v
-        };
+        let ancestors = |b: usize| self.ancestors[b].as_slice();
         let times = |mat: &Matrix3xX<f64>| -> Vector3<f64> { (0..mat.ncols()).fold(Vector3::zeros(), |acc, c| acc + col(mat, c) * udot[c]) };
         let load = |out: &mut Vec<(Vector3<f64>, Vector3<f64>)>, joints: &[usize], r: Vector3<f64>, f: Vector3<f64>, spin: Vector3<f64>| {
-            for &j in joints {
+            for &j in joints.iter().filter(|&&j| wants(j)) {
                 let p = self.ws.frames[m.joints[j].child].pos;
                 out[j].0 += f;
                 out[j].1 += (r - p).cross(&f) + spin;
             }
         };
+        let mut parts = Vec::new();
         for (k, body) in m.bodies.iter().enumerate() {
             let fr = &self.ws.frames[k];
             let joints = ancestors(k);
-            if joints.is_empty() {
+            if !joints.iter().any(|&j| wants(j)) {
                 continue;
             }
             let (v_udot, w_udot) = (times(&fr.vel_partial), times(&fr.omega_partial));
@@ -52,12 +59,13 @@ impl Dynamics<'_> {
                 let f = body.mass * (acc - g);
                 let inertia = fr.rot * body.inertia * fr.rot.transpose();
                 let spin = inertia * alpha + fr.omega.cross(&(inertia * fr.omega));
-                load(&mut out, &joints, fr.pos + rho, f, spin);
+                load(out, joints, fr.pos + rho, f, spin);
             }
             if let Some(fl) = body.flexible {
+                let body_acc = (v_udot, w_udot);
                 for (sc, wq) in &self.beams[fl].points {
-                    let (r, f, spin) = self.beam_point_load(fl, sc, *wq, y);
-                    load(&mut out, &joints, r, f, spin);
+                    let (r, f, spin) = self.beam_point_load_with(fl, sc, *wq, y, &body_acc, &mut parts);
+                    load(out, joints, r, f, spin);
                 }
             }
         }
@@ -67,15 +75,14 @@ impl Dynamics<'_> {
                 continue;
             }
             self.path_forces(i, self.ws.muscles[i].tendon_force, |a, f| {
-                load(&mut out, &ancestors(self.anchors[a].body), self.anchor_position(a), -f, Vector3::zeros());
+                load(out, ancestors(self.anchors[a].body), self.anchor_position(a), -f, Vector3::zeros());
             });
         }
         if let Some(set) = &self.contact {
             for c in &self.ws.contacts {
                 let body = self.anchors[set.anchor[c.shape]].body;
-                load(&mut out, &ancestors(body), c.point, -c.force, Vector3::zeros());
+                load(out, ancestors(body), c.point, -c.force, Vector3::zeros());
             }
         }
-        out
     }
 }

@@ -41,6 +41,14 @@ pub struct SectionLoads {
     pub moment: Vector3<f64>,
 }
 
+impl SectionPlan {
+    /// Per joint of the model: whether the link carries it (the joint reactions
+    /// [`Dynamics::section_loads_into`] reads).
+    pub fn carried(&self) -> &[bool] {
+        &self.carried
+    }
+}
+
 impl SectionLoads {
     /// The loads as `sinew_beam` takes them.
     pub fn loads(&self) -> Loads {
@@ -69,6 +77,9 @@ impl SectionLoads {
 pub struct SectionPlan {
     link: usize,
     n: usize,
+    /// Per joint: whether the link carries it (its parent is the link), the
+    /// reactions the loads need ([`SectionPlan::carried`]).
+    carried: Vec<bool>,
     /// From the tip down: each station and the quadrature points of the beam
     /// between it and the previous (more distal) one.
     steps: Vec<PlanStep>,
@@ -124,25 +135,40 @@ impl Dynamics<'_> {
                 PlanStep { index: i, station: StationConsts::new(m, link, x), points }
             })
             .collect();
-        SectionPlan { link, n: stations.len(), steps }
+        let body = m.flexible[link].body;
+        let carried = m.joints.iter().map(|j| j.parent == body).collect();
+        SectionPlan { link, n: stations.len(), carried, steps }
     }
 
     /// [`Dynamics::section_loads`] at the stations of `plan` (same order).
     pub fn section_loads_planned(&self, y: &[f64], plan: &SectionPlan) -> Vec<SectionLoads> {
+        let mut reactions = Vec::new();
+        self.joint_reactions_into(y, Some(plan.carried()), &mut reactions);
+        let mut out = Vec::new();
+        self.section_loads_into(y, plan, &reactions, &mut out);
+        out
+    }
+
+    /// [`Dynamics::section_loads_planned`] given the joint reactions at `y`
+    /// ([`Dynamics::joint_reactions_into`]; only the entries of the joints the link
+    /// carries, [`SectionPlan::carried`], are read), into `out`: one reactions
+    /// computation serves every link and the output row.
+    pub fn section_loads_into(&self, y: &[f64], plan: &SectionPlan, reactions: &[(Vector3<f64>, Vector3<f64>)], out: &mut Vec<SectionLoads>) {
         let link = plan.link;
-        let reactions = self.joint_reactions(y);
         let body_acc = self.body_acceleration(link);
-        let mut points = self.point_loads(link, &reactions);
+        let mut points = self.point_loads(link, reactions);
+        let mut parts = Vec::with_capacity(self.model.n_coords);
         // Stations from the tip down: each adds the beam between it and the
         // previous one, and the point loads at or beyond it, to running sums
         // `S_f = Σ F`, `S_m = Σ (r × F + M)`; about `p`, `M = S_m − p × S_f`.
         points.sort_by(|a, b| b.0.total_cmp(&a.0));
         let (mut sf, mut sm) = (Vector3::zeros(), Vector3::zeros());
         let mut next_point = 0;
-        let mut out = vec![SectionLoads { x: 0.0, force: Vector3::zeros(), moment: Vector3::zeros() }; plan.n];
+        out.clear();
+        out.resize(plan.n, SectionLoads { x: 0.0, force: Vector3::zeros(), moment: Vector3::zeros() });
         for step in &plan.steps {
             for (sc, w) in &step.points {
-                let (r, fm, spin) = self.beam_point_load_with(link, sc, *w, y, &body_acc);
+                let (r, fm, spin) = self.beam_point_load_with(link, sc, *w, y, &body_acc, &mut parts);
                 sf += fm;
                 sm += r.cross(&fm) + spin;
             }
@@ -153,9 +179,8 @@ impl Dynamics<'_> {
                 sm += r.cross(&fp) + mp;
                 next_point += 1;
             }
-            out[step.index] = self.section_resultant(y, link, &step.station, sf, sm);
+            out[step.index] = self.section_resultant(y, link, &step.station, sf, sm, &mut parts);
         }
-        out
     }
 
     /// Stations along flexible link `link` where a load is applied: every
@@ -224,16 +249,15 @@ impl Dynamics<'_> {
     /// The section loads at station `sc` of link `f` from the proximal part's load on the
     /// distal part, `F = S_f`, `M = S_m − p × S_f` (`p` the section's axis point), negated
     /// and in the section's axes.
-    fn section_resultant(&self, y: &[f64], f: usize, sc: &StationConsts, sf: Vector3<f64>, sm: Vector3<f64>) -> SectionLoads {
+    fn section_resultant(&self, y: &[f64], f: usize, sc: &StationConsts, sf: Vector3<f64>, sm: Vector3<f64>, parts: &mut Vec<(usize, Vector3<f64>)>) -> SectionLoads {
         let m = self.model;
         let link = &m.flexible[f];
         let (q, u, _) = self.split(y);
         let fr = &self.ws.frames[link.body];
-        let mut parts = Vec::new();
-        let sp = kinematics::section_point(m, sc, q, u, &self.ws.shortening, &mut parts);
+        let sp = kinematics::section_point(m, sc, q, u, &self.ws.shortening, parts);
         let p = fr.pos + fr.rot * sp.pos;
         let mut rot = SectionRotation { rot: fr.rot, omega: fr.omega, alpha_rem: fr.alpha_rem };
-        kinematics::section_rotation(m, sc, q, u, &mut rot, &mut parts, true);
+        kinematics::section_rotation(m, sc, q, u, &mut rot, parts, true);
         let (force, moment) = (sf, sm - p.cross(&sf));
         let axes = [rot.rot * link.axis.into_inner(), rot.rot * link.bending.into_inner(), rot.rot * link.normal()];
         SectionLoads { x: sc.x, force: -Vector3::from_fn(|i, _| force.dot(&axes[i])), moment: -Vector3::from_fn(|i, _| moment.dot(&axes[i])) }
@@ -251,21 +275,24 @@ impl Dynamics<'_> {
     /// with quadrature weight `w` [m]: its world position, `μ w (a − g)` and
     /// the rate of angular momentum of its rotary inertia
     /// `i_p w (e eᵀ α + ω × e eᵀ ω)` (`e` the deformed axis), after an
-    /// evaluation at `y`.
-    pub(crate) fn beam_point_load(&self, f: usize, sc: &StationConsts, w: f64, y: &[f64]) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
-        self.beam_point_load_with(f, sc, w, y, &self.body_acceleration(f))
-    }
-
-    /// [`Dynamics::beam_point_load`] given the carrier's [`Dynamics::body_acceleration`].
-    fn beam_point_load_with(&self, f: usize, sc: &StationConsts, w: f64, y: &[f64], body_acc: &(Vector3<f64>, Vector3<f64>)) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+    /// evaluation at `y`, given the carrier's [`Dynamics::body_acceleration`]
+    /// (`parts`: scratch).
+    pub(crate) fn beam_point_load_with(
+        &self,
+        f: usize,
+        sc: &StationConsts,
+        w: f64,
+        y: &[f64],
+        body_acc: &(Vector3<f64>, Vector3<f64>),
+        parts: &mut Vec<(usize, Vector3<f64>)>,
+    ) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
         let m = self.model;
         let link = &m.flexible[f];
         let (q, u, _) = self.split(y);
         let udot = &self.ws.udot;
         let fr = &self.ws.frames[link.body];
         let (v_udot, w_udot) = *body_acc;
-        let mut parts = Vec::new();
-        let sp = kinematics::section_point(m, sc, q, u, &self.ws.shortening, &mut parts);
+        let sp = kinematics::section_point(m, sc, q, u, &self.ws.shortening, parts);
         let rr = fr.rot * sp.pos;
         let rel: Vector3<f64> = parts.iter().fold(Vector3::zeros(), |acc, (gi, v)| acc + fr.rot * v * udot[*gi]);
         let acc = v_udot + w_udot.cross(&rr) + fr.point_remainder(&rr, &(fr.rot * sp.vel)) + fr.rot * sp.acc + rel;
@@ -275,7 +302,7 @@ impl Dynamics<'_> {
             // The section's α = the carrier's Σ Ω_c u̇_c + Σ over the flex
             // coordinates of its own partials times u̇ + the remainder.
             let mut rot = SectionRotation { rot: fr.rot, omega: fr.omega, alpha_rem: fr.alpha_rem };
-            kinematics::section_rotation(m, sc, q, u, &mut rot, &mut parts, true);
+            kinematics::section_rotation(m, sc, q, u, &mut rot, parts, true);
             let e = rot.rot * link.axis.into_inner();
             let inertia = link.rotary_inertia_per_length * w * e * e.transpose();
             let alpha_s = parts.iter().fold(w_udot + rot.alpha_rem, |acc, (g, wg)| acc + wg * udot[*g]);

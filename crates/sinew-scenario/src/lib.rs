@@ -102,6 +102,8 @@ pub struct Scenario {
     /// Number of equally spaced points along each flexible link (including
     /// both ends) at which strain profiles are sampled; ≥ 2.
     pub strain_stations: usize,
+    /// The file format of the time series and strain profiles (default CSV).
+    pub output_format: OutputFormat,
     /// The state at t = 0.
     pub initial_state: InitialState,
     /// Neural excitation by muscle name; unlisted muscles get u = 0.
@@ -187,6 +189,33 @@ pub enum FlexInit {
     /// (`sinew_dynamics::linearize::quasi_static_flex`). Flex speeds 0.
     #[serde(rename = "quasi_static")]
     QuasiStatic,
+}
+
+/// The format of `timeseries` and `strain_profiles` (`output_format`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Deserialize)]
+pub enum OutputFormat {
+    /// `csv`: `timeseries.csv`, `strain_profiles.csv` (shortest round-trip decimals).
+    #[default]
+    #[serde(rename = "csv")]
+    Csv,
+    /// `parquet`: `timeseries.parquet`, `strain_profiles.parquet` (Apache Parquet,
+    /// Snappy-compressed `f64` columns, the same names as the CSV's).
+    #[serde(rename = "parquet")]
+    Parquet,
+    /// `both`: the CSV and the Parquet files.
+    #[serde(rename = "both")]
+    Both,
+}
+
+impl OutputFormat {
+    /// Whether the CSV files are written.
+    pub fn csv(self) -> bool {
+        matches!(self, Self::Csv | Self::Both)
+    }
+    /// Whether the Parquet files are written.
+    pub fn parquet(self) -> bool {
+        matches!(self, Self::Parquet | Self::Both)
+    }
 }
 
 /// The integration method, by the name used in scenario files.
@@ -944,6 +973,7 @@ impl Checker {
             strain_profile_interval,
             publish_interval,
             strain_stations,
+            output_format: raw.output_format.unwrap_or_default(),
             initial_state,
             excitations,
             integrator,

@@ -63,6 +63,8 @@ pub(crate) struct RawScenario {
     #[serde(default)]
     pub strain_stations: Option<usize>,
     #[serde(default)]
+    pub output_format: Option<crate::OutputFormat>,
+    #[serde(default)]
     pub initial_state: Option<RawInitialState>,
     #[serde(default)]
     pub excitations: Option<NamedMap<RawExcitation>>,

@@ -12,8 +12,25 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 
+use sinew_scenario::OutputFormat;
+
+use crate::columnar::{Kind, ParquetOut};
 use crate::sample::Layout;
 use crate::stress;
+
+/// Unit of a `strain_profiles` column (see `docs/outputs.md`).
+pub fn profile_unit(name: &str) -> &'static str {
+    match name {
+        "time" => "s",
+        "x" => "m",
+        "curvature" => "1/m",
+        "curvature_stress" | "von_mises_stress" => "Pa",
+        "axial_force" | "shear_force_b" | "shear_force_n" => "N",
+        "torque" | "bending_moment_b" | "bending_moment_n" => "N m",
+        n if n.ends_with("_angle") => "rad",
+        _ => "-",
+    }
+}
 
 /// Header of `strain_profiles.csv`.
 pub fn profile_header() -> Vec<&'static str> {
@@ -22,10 +39,12 @@ pub fn profile_header() -> Vec<&'static str> {
     h
 }
 
-/// Writes the two CSV files of a run.
+/// Writes the two files of a run: CSV, Parquet ([`crate::columnar`]) or both.
 pub struct FileSink {
-    ts: CsvOut,
-    sp: CsvOut,
+    ts: Option<CsvOut>,
+    sp: Option<CsvOut>,
+    ts_parquet: Option<ParquetOut>,
+    sp_parquet: Option<ParquetOut>,
     link_names: Vec<String>,
     stations: Vec<Vec<f64>>,
     youngs: Vec<f64>,
@@ -34,16 +53,38 @@ pub struct FileSink {
 }
 
 impl FileSink {
-    /// Create `dir` (if needed) and both files, with their headers.
+    /// Create `dir` (if needed) and both CSV files, with their headers.
     pub fn create(dir: &Path, layout: &Layout) -> anyhow::Result<Self> {
+        Self::create_as(dir, layout, OutputFormat::Csv)
+    }
+
+    /// Create `dir` (if needed) and the files of `format`, with their headers.
+    pub fn create_as(dir: &Path, layout: &Layout, format: OutputFormat) -> anyhow::Result<Self> {
         std::fs::create_dir_all(dir).with_context(|| format!("creating output directory {}", dir.display()))?;
-        let mut ts = CsvOut::create(&dir.join("timeseries.csv"))?;
-        let mut sp = CsvOut::create(&dir.join("strain_profiles.csv"))?;
-        ts.header(&layout.header)?;
-        sp.header(profile_header())?;
+        let (mut ts, mut sp) = (None, None);
+        if format.csv() {
+            let mut t = CsvOut::create(&dir.join("timeseries.csv"))?;
+            let mut p = CsvOut::create(&dir.join("strain_profiles.csv"))?;
+            t.header(&layout.header)?;
+            p.header(profile_header())?;
+            (ts, sp) = (Some(t), Some(p));
+        }
+        let (mut ts_parquet, mut sp_parquet) = (None, None);
+        if format.parquet() {
+            let number = |(h, u): (&String, &String)| (h.clone(), u.clone(), Kind::Number);
+            let columns: Vec<_> = layout.header.iter().zip(&layout.units).map(number).collect();
+            ts_parquet = Some(ParquetOut::create(&dir.join("timeseries.parquet"), &columns)?);
+            let profile: Vec<_> = profile_header()
+                .into_iter()
+                .map(|h| (h.to_string(), profile_unit(h).to_string(), if h == "link" { Kind::Text } else { Kind::Number }))
+                .collect();
+            sp_parquet = Some(ParquetOut::create(&dir.join("strain_profiles.parquet"), &profile)?);
+        }
         Ok(FileSink {
             ts,
             sp,
+            ts_parquet,
+            sp_parquet,
             link_names: layout.links.iter().map(|l| l.name.clone()).collect(),
             stations: layout.links.iter().map(|l| l.stations.clone()).collect(),
             youngs: layout.links.iter().map(|l| l.youngs_modulus).collect(),
@@ -59,10 +100,15 @@ impl FileSink {
 
     /// One row of `timeseries.csv`.
     pub fn row(&mut self, row: &[f64]) -> anyhow::Result<()> {
-        for v in row {
-            self.ts.number(*v);
+        if let Some(ts) = &mut self.ts {
+            for v in row {
+                ts.number(*v);
+            }
+            ts.end_row()?;
         }
-        self.ts.end_row()?;
+        if let Some(p) = &mut self.ts_parquet {
+            p.numbers(row)?;
+        }
         Ok(())
     }
 
@@ -73,23 +119,46 @@ impl FileSink {
         let surface_distance = self.surface[f];
         let k = stress::PROFILE_FIELDS.len();
         for (x, r) in self.stations[f].iter().zip(record.chunks_exact(k)) {
-            self.sp.number(t);
-            self.sp.text(&self.link_names[f]);
             let e = r[0];
             let kappa = if surface_distance > 0.0 { -e / surface_distance } else { 0.0 };
-            for v in [*x, kappa, e, e * self.youngs[f]].iter().chain(&r[1..]) {
-                self.sp.number(*v);
+            let numbers = [*x, kappa, e, e * self.youngs[f]];
+            if let Some(sp) = &mut self.sp {
+                sp.number(t);
+                sp.text(&self.link_names[f]);
+                for v in numbers.iter().chain(&r[1..]) {
+                    sp.number(*v);
+                }
+                sp.end_row()?;
             }
-            self.sp.end_row()?;
+            if let Some(p) = &mut self.sp_parquet {
+                p.mixed(&self.link_names[f], std::iter::once(t).chain(numbers).chain(r[1..].iter().copied()))?;
+            }
         }
         Ok(())
     }
 
-    /// Flush both files.
+    /// Flush the CSV files and complete the Parquet files (their footers: no
+    /// rows can follow).
     pub fn flush(&mut self) -> anyhow::Result<()> {
-        self.ts.flush()?;
-        self.sp.flush()?;
+        for csv in [&mut self.ts, &mut self.sp].into_iter().flatten() {
+            csv.flush()?;
+        }
+        for p in [self.ts_parquet.take(), self.sp_parquet.take()].into_iter().flatten() {
+            p.finish()?;
+        }
         Ok(())
+    }
+
+    /// The files this sink writes, in `dir`.
+    pub fn paths(&self) -> Vec<PathBuf> {
+        let mut v = Vec::new();
+        if self.ts.is_some() {
+            v.extend([self.dir.join("timeseries.csv"), self.dir.join("strain_profiles.csv")]);
+        }
+        if self.ts_parquet.is_some() {
+            v.extend([self.dir.join("timeseries.parquet"), self.dir.join("strain_profiles.parquet")]);
+        }
+        v
     }
 }
 

@@ -8,6 +8,7 @@
 
 pub mod bench;
 pub mod check;
+pub mod columnar;
 pub mod draw;
 pub mod energy;
 pub mod events;

@@ -123,7 +123,9 @@ pub struct LinkStrain {
 /// One row of `timeseries.csv` (same order as [`timeseries_header`]).
 /// `dynamics` must have just evaluated the derivatives at `y` (its workspace
 /// holds the muscle outputs and joint torques); `energy` is the breakdown at
-/// `y`; `stress` the recovered extremes of each link since the previous row.
+/// `y`; `stress` the recovered extremes of each link since the previous row;
+/// `reactions` every joint's reaction at `y` ([`Dynamics::joint_reactions`]).
+#[allow(clippy::too_many_arguments)]
 pub fn timeseries_row(
     dynamics: &Dynamics<'_>,
     t: f64,
@@ -132,6 +134,7 @@ pub fn timeseries_row(
     energy: &Energy,
     strains: &[LinkStrain],
     stress: &[crate::stress::LinkExtremes],
+    reactions: &[crate::stress::Reaction],
     row: &mut Vec<f64>,
 ) {
     let model = dynamics.model();
@@ -151,7 +154,6 @@ pub fn timeseries_row(
         ]);
     }
     row.extend_from_slice(&ws.joint_torque);
-    let reactions = dynamics.joint_reactions(y);
     for (j, joint) in model.joints.iter().enumerate() {
         if joint.is_moving() {
             let (f, m) = reactions[j];

@@ -127,11 +127,21 @@ pub struct Summary {
     pub contacts: Option<Vec<crate::events::ContactEvent>>,
     /// Integrator settings and statistics.
     pub integrator: IntegratorReport,
-    /// Wall-clock time of the integration (output writing included) [s].
-    /// Not reproducible; every other field is.
+    /// Wall-clock time of the whole run: the integration with its output rows,
+    /// stress recovery, strain profiles, file writing and live publication (not
+    /// the loading before it, nor the plots after) [s]. Not reproducible; neither
+    /// are the other timing fields below; every other field is.
     pub wall_time: f64,
-    /// Simulated seconds per wall-clock second.
+    /// `end_time / wall_time`: simulated seconds per wall-clock second of the whole run.
     pub real_time_factor: f64,
+    /// Wall-clock time the integrator spent integrating, without the time it
+    /// waited for the output [s].
+    pub integration_wall_time: f64,
+    /// `end_time / integration_wall_time`: the integrator alone.
+    pub integration_real_time_factor: f64,
+    /// Wall-clock time spent building, writing and publishing the samples (on
+    /// its own thread, beside the integration) [s].
+    pub output_wall_time: f64,
 }
 
 /// What a finished run reports.
@@ -619,7 +629,8 @@ pub fn run_with_sink(
     let driven: Vec<String> = scenario.drives.iter().map(|d| d.joint.clone()).collect();
     let stations = crate::stress::all_stations(&probe, model, scenario.strain_stations);
     let layout = crate::sample::layout_of(model, &stations, &shape_names, &driven);
-    let mut files = FileSink::create(out, &layout)?;
+    let mut files = FileSink::create_as(out, &layout, scenario.output_format)?;
+    let data_files = files.paths();
     let mut data = RunData::new(layout.clone());
     let mut builder = SampleBuilder::new(model, &layout, probe);
     let mut events = crate::events::ContactEvents::new(shape_names.clone(), object_names, model);
@@ -725,50 +736,49 @@ pub fn run_with_sink(
     };
 
     let progress = progress_bar(options.progress, scenario.duration);
+    let system = System { dynamics: new_dynamics()?, drive: &drive, exc: vec![0.0; model.muscles.len()], prescribed: Vec::new() };
     let start = Instant::now();
-    emit(0, 0.0, &y0)?;
-    let mut system = System { dynamics: new_dynamics()?, drive: &drive, exc: vec![0.0; model.muscles.len()], prescribed: Vec::new() };
-    let mut stats = Stats::default();
-    let mut y = y0.clone();
-    let mut t0 = 0.0;
-    let mut next = 1usize; // index of the next output time
-    let mut failure: Option<IntegrationFailure> = None;
-    for &t1 in &seg_ends {
-        // Output times in (t0, t1]; the segment end is always passed to the integrator.
-        let n_seg = times[next..].iter().take_while(|&&t| t <= t1).count();
-        let first = next;
-        let mut seg_times: Vec<f64> = times[first..first + n_seg].to_vec();
-        if seg_times.last().is_none_or(|&t| t < t1) {
-            seg_times.push(t1);
-        }
-        let mut y_end = y.clone();
-        let mut seen = 0usize;
-        let result = sinew_integrate::integrate_with_options(&mut system, method, &tol, &solver, t0, &y, &seg_times, |t, yt| -> anyhow::Result<()> {
-            if seen < n_seg {
-                emit(first + seen, t, yt)?;
-                progress.set_position((t * 1000.0) as u64);
-            }
-            seen += 1;
-            if t == t1 {
-                y_end.copy_from_slice(yt);
-            }
-            Ok(())
-        });
-        match result {
-            Ok(s) => add_stats(&mut stats, &s),
-            Err(e) => {
-                let mut f = describe_failure(e, &names, out);
-                f.inputs = trace_inputs(path, scenario, model, f.component.as_deref(), &f.message);
-                failure = Some(f);
+    // The integrator runs on its own thread and hands each output state over a
+    // bounded channel; this thread builds the samples (stress recovery) and
+    // writes and publishes them, in order, so the outputs are those of a
+    // sequential run bit for bit.
+    let job = Integration { system, method, tol: &tol, solver: &solver, y0: &y0, times: &times, seg_ends: &seg_ends, progress: &progress };
+    let (integrated, output_failure, output_time) = std::thread::scope(|scope| {
+        let (tx, rx) = std::sync::mpsc::sync_channel::<(usize, f64, Vec<f64>)>(SAMPLE_QUEUE);
+        let (recycle_tx, recycle_rx) = std::sync::mpsc::channel::<Vec<f64>>();
+        let integrator = scope.spawn(move || job.run(&tx, &recycle_rx));
+        let mut output_failure = None;
+        let mut output_time = 0.0;
+        while let Ok((k, t, y)) = rx.recv() {
+            let busy = Instant::now();
+            let result = emit(k, t, &y);
+            output_time += busy.elapsed().as_secs_f64();
+            if let Err(e) = result {
+                // Stops the integrator at its next sample.
+                output_failure = Some(e);
                 break;
             }
+            let _ = recycle_tx.send(y);
         }
-        next = first + n_seg;
-        y = y_end;
-        t0 = t1;
-    }
+        drop(rx);
+        (integrator.join(), output_failure, output_time)
+    });
+    let integrated = integrated.map_err(|_| anyhow::anyhow!("the integrator thread panicked"))?;
+    let stats = integrated.stats;
+    let failure: Option<IntegrationFailure> = match (output_failure, integrated.error) {
+        // The output stopped first: its error is the cause (the integrator saw a closed channel).
+        (Some(e), _) => Some(describe_failure(IntegrateError::Output(e), &names, out)),
+        (None, Some(e)) => {
+            let mut f = describe_failure(e, &names, out);
+            f.inputs = trace_inputs(path, scenario, model, f.component.as_deref(), &f.message);
+            Some(f)
+        }
+        (None, None) => None,
+    };
     progress.finish_and_clear();
+    let flush_start = Instant::now();
     files.flush()?;
+    let output_time = output_time + flush_start.elapsed().as_secs_f64();
     let wall = start.elapsed().as_secs_f64();
 
     let end_time = data.t.last().copied().unwrap_or(0.0);
@@ -796,7 +806,10 @@ pub fn run_with_sink(
             stats,
         },
         wall_time: wall,
-        real_time_factor: if wall > 0.0 { end_time / wall } else { f64::INFINITY },
+        real_time_factor: rate(end_time, wall),
+        integration_wall_time: integrated.busy,
+        integration_real_time_factor: rate(end_time, integrated.busy),
+        output_wall_time: output_time,
     };
     if let Some(s) = sink {
         s.finished(&summary)?;
@@ -804,7 +817,8 @@ pub fn run_with_sink(
     let summary_path = out.join("summary.json");
     std::fs::write(&summary_path, serde_json::to_string_pretty(&summary)? + "\n")
         .with_context(|| format!("writing {}", summary_path.display()))?;
-    let mut written = vec![out.join("timeseries.csv"), out.join("strain_profiles.csv"), summary_path];
+    let mut written = data_files;
+    written.push(summary_path);
     if !scenario.environment.is_empty() {
         let p = out.join("contacts.csv");
         crate::events::write_csv(&p, &contact_events)?;
@@ -817,6 +831,99 @@ pub fn run_with_sink(
         return Err(f.into());
     }
     Ok(RunReport { summary, out_dir: out.clone(), files: written })
+}
+
+/// Simulated seconds per wall-clock second (infinite for a zero wall time).
+fn rate(simulated: f64, wall: f64) -> f64 {
+    if wall > 0.0 { simulated / wall } else { f64::INFINITY }
+}
+
+/// Output states the integrator may run ahead of the output thread.
+const SAMPLE_QUEUE: usize = 256;
+
+/// The integration of a run, as its own thread runs it: every segment between
+/// excitation discontinuities, each output state sent as `(index into times,
+/// t, y)`.
+struct Integration<'a, 'm> {
+    system: System<'m, &'a Drive>,
+    method: Method,
+    tol: &'a Tolerances,
+    solver: &'a SolverOptions,
+    y0: &'a [f64],
+    times: &'a [f64],
+    seg_ends: &'a [f64],
+    progress: &'a indicatif::ProgressBar,
+}
+
+/// What the integration thread returns.
+struct Integrated {
+    /// Work counters summed over the segments that completed.
+    stats: Stats,
+    /// The failure that stopped it, if any.
+    error: Option<IntegrateError<anyhow::Error>>,
+    /// Wall time it spent integrating, not waiting for the output thread [s].
+    busy: f64,
+}
+
+impl Integration<'_, '_> {
+    /// Integrate, sending the state at every output time (the one at t = 0 first);
+    /// `recycle` hands back the vectors already written, so the run allocates none per sample.
+    fn run(mut self, tx: &std::sync::mpsc::SyncSender<(usize, f64, Vec<f64>)>, recycle: &std::sync::mpsc::Receiver<Vec<f64>>) -> Integrated {
+        let start = Instant::now();
+        let mut waited = 0.0;
+        let mut send = |k: usize, t: f64, y: &[f64]| -> anyhow::Result<()> {
+            let mut v = recycle.try_recv().unwrap_or_default();
+            v.clear();
+            v.extend_from_slice(y);
+            let at = Instant::now();
+            let sent = tx.send((k, t, v));
+            waited += at.elapsed().as_secs_f64();
+            sent.map_err(|_| anyhow::anyhow!("the output stopped"))
+        };
+        let (times, seg_ends) = (self.times, self.seg_ends);
+        let mut stats = Stats::default();
+        let mut error = None;
+        if let Err(e) = send(0, 0.0, self.y0) {
+            error = Some(IntegrateError::Output(e));
+        }
+        let mut y = self.y0.to_vec();
+        let mut t0 = 0.0;
+        let mut next = 1usize; // index of the next output time
+        for &t1 in seg_ends {
+            if error.is_some() {
+                break;
+            }
+            // Output times in (t0, t1]; the segment end is always passed to the integrator.
+            let n_seg = times[next..].iter().take_while(|&&t| t <= t1).count();
+            let first = next;
+            let mut seg_times: Vec<f64> = times[first..first + n_seg].to_vec();
+            if seg_times.last().is_none_or(|&t| t < t1) {
+                seg_times.push(t1);
+            }
+            let mut y_end = y.clone();
+            let mut seen = 0usize;
+            let progress = self.progress;
+            let result = sinew_integrate::integrate_with_options(&mut self.system, self.method, self.tol, self.solver, t0, &y, &seg_times, |t, yt| -> anyhow::Result<()> {
+                if seen < n_seg {
+                    send(first + seen, t, yt)?;
+                    progress.set_position((t * 1000.0) as u64);
+                }
+                seen += 1;
+                if t == t1 {
+                    y_end.copy_from_slice(yt);
+                }
+                Ok(())
+            });
+            match result {
+                Ok(s) => add_stats(&mut stats, &s),
+                Err(e) => error = Some(e),
+            }
+            next = first + n_seg;
+            y = y_end;
+            t0 = t1;
+        }
+        Integrated { stats, error, busy: (start.elapsed().as_secs_f64() - waited).max(0.0) }
+    }
 }
 
 /// Points per output interval at which the bone-stress peaks are taken:

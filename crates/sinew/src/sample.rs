@@ -57,12 +57,23 @@ pub(crate) struct SampleBuilder<'a> {
     plans: Vec<sinew_dynamics::SectionPlan>,
     /// Per link, the extremes over the states observed since the last row.
     interval: Vec<LinkExtremes>,
+    /// Per joint: whether some flexible link carries it (the reactions the
+    /// section loads need between rows).
+    carried: Vec<bool>,
+    /// Joint reactions at the last state observed (scratch).
+    reactions: Vec<stress::Reaction>,
+    /// Section loads of one link (scratch).
+    loads: Vec<sinew_dynamics::SectionLoads>,
 }
 
 impl<'a> SampleBuilder<'a> {
     pub(crate) fn new(model: &'a Model, layout: &Layout, probe: Dynamics<'a>) -> Self {
-        let plans = layout.links.iter().enumerate().map(|(f, l)| probe.section_plan(f, &l.stations)).collect();
+        let plans: Vec<sinew_dynamics::SectionPlan> = layout.links.iter().enumerate().map(|(f, l)| probe.section_plan(f, &l.stations)).collect();
+        let carried = (0..model.joints.len()).map(|j| plans.iter().any(|p| p.carried()[j])).collect();
         SampleBuilder {
+            carried,
+            reactions: Vec::with_capacity(model.joints.len()),
+            loads: Vec::new(),
             model,
             probe,
             scratch: vec![0.0; model.n_states()],
@@ -75,25 +86,36 @@ impl<'a> SampleBuilder<'a> {
     }
 
     /// Evaluate at `(t, y)` and take the bone stresses into the extremes of the
-    /// current interval (a state between rows, or a row's own).
+    /// current interval (a state between rows): one evaluation and the reactions
+    /// of the carried joints only, shared by every link's stations.
     pub(crate) fn observe(&mut self, t: f64, y: &[f64], exc: &[f64], joint_torques: &[f64], prescribed: &[sinew_dynamics::Prescribed]) -> anyhow::Result<()> {
         self.probe.derivatives(y, Inputs { excitations: exc, joint_torques, prescribed }, &mut self.scratch)?;
+        self.probe.joint_reactions_into(y, Some(&self.carried), &mut self.reactions);
+        self.observe_stress(t, y);
+        Ok(())
+    }
+
+    /// The profiles of every link at `y` (after the evaluation and the reactions
+    /// there) into the extremes of the current interval.
+    fn observe_stress(&mut self, t: f64, y: &[f64]) {
         for f in 0..self.model.flexible.len() {
-            stress::profile(&self.probe, y, f, &self.plans[f], &mut self.profiles[f]);
+            stress::profile(&self.probe, y, f, &self.plans[f], &self.reactions, &mut self.loads, &mut self.profiles[f]);
             self.interval[f].observe_profile(t, &self.stations[f], &self.profiles[f]);
         }
-        Ok(())
     }
 
     /// Evaluate the row at `(t, y)` with excitations `exc` and extra joint
     /// torques; its stress columns are the extremes since the previous row,
     /// this state included. The profiles at `y` are then in `self.profiles`.
     pub(crate) fn build(&mut self, t: f64, y: &[f64], exc: &[f64], joint_torques: &[f64], prescribed: &[sinew_dynamics::Prescribed]) -> anyhow::Result<()> {
-        self.observe(t, y, exc, joint_torques, prescribed)?;
+        self.probe.derivatives(y, Inputs { excitations: exc, joint_torques, prescribed }, &mut self.scratch)?;
+        // Every joint's reaction: the row has them all, the stations the carried ones.
+        self.probe.joint_reactions_into(y, None, &mut self.reactions);
+        self.observe_stress(t, y);
         let model = self.model;
         let strains: Vec<LinkStrain> = output::link_strains(model, y);
         let energy = self.probe.energy_after_evaluation(y)?;
-        output::timeseries_row(&self.probe, t, y, exc, &energy, &strains, &self.interval, &mut self.row);
+        output::timeseries_row(&self.probe, t, y, exc, &energy, &strains, &self.interval, &self.reactions, &mut self.row);
         self.interval.fill(LinkExtremes::empty());
         Ok(())
     }

@@ -6,7 +6,10 @@
 //!
 //! Column meanings, units and sign conventions: `docs/outputs.md`.
 
-use sinew_dynamics::{Dynamics, SectionPlan};
+use sinew_dynamics::{Dynamics, SectionLoads, SectionPlan};
+
+/// A joint reaction: force [N] and moment [N m], world frame ([`Dynamics::joint_reactions`]).
+pub type Reaction = (nalgebra::Vector3<f64>, nalgebra::Vector3<f64>);
 use sinew_model::Model;
 
 /// The values of a profile at one station, in this order (`strain_profiles.csv`
@@ -34,6 +37,32 @@ pub fn field(name: &str) -> usize {
     PROFILE_FIELDS.iter().position(|f| *f == name).unwrap_or(usize::MAX)
 }
 
+/// [`field`] at compile time (the hot loops read fixed indices).
+const fn field_index(name: &str) -> usize {
+    let mut i = 0;
+    while i < PROFILE_FIELDS.len() {
+        let (a, b) = (PROFILE_FIELDS[i].as_bytes(), name.as_bytes());
+        if a.len() == b.len() {
+            let mut k = 0;
+            while k < a.len() && a[k] == b[k] {
+                k += 1;
+            }
+            if k == a.len() {
+                return i;
+            }
+        }
+        i += 1;
+    }
+    panic!("not a profile field")
+}
+
+const MAX_PRINCIPAL: usize = field_index("max_principal_strain");
+const MAX_PRINCIPAL_ANGLE: usize = field_index("max_principal_angle");
+const MIN_PRINCIPAL: usize = field_index("min_principal_strain");
+const MIN_PRINCIPAL_ANGLE: usize = field_index("min_principal_angle");
+const VON_MISES: usize = field_index("von_mises_stress");
+const VON_MISES_ANGLE: usize = field_index("von_mises_angle");
+
 /// Stations of link `f`: `n` equally spaced from root to tip, plus both sides
 /// of every interior load point (`Dynamics::stress_stations`).
 pub fn link_stations(dynamics: &Dynamics<'_>, f: usize, n: usize) -> Vec<f64> {
@@ -43,14 +72,16 @@ pub fn link_stations(dynamics: &Dynamics<'_>, f: usize, n: usize) -> Vec<f64> {
 
 /// The profile record of link `f` at the stations of `plan` ([`PROFILE_FIELDS`]
 /// per station, station after station), after `dynamics` evaluated the
-/// derivatives at `y`.
-pub fn profile(dynamics: &Dynamics<'_>, y: &[f64], f: usize, plan: &SectionPlan, out: &mut Vec<f64>) {
+/// derivatives at `y`; `reactions` are the joint reactions there (at least
+/// those of the joints the link carries, [`SectionPlan::carried`]), `loads` scratch.
+pub fn profile(dynamics: &Dynamics<'_>, y: &[f64], f: usize, plan: &SectionPlan, reactions: &[Reaction], loads: &mut Vec<SectionLoads>, out: &mut Vec<f64>) {
     let model = dynamics.model();
     let link = &model.flexible[f];
     let qf = &y[link.coord_offset..link.coord_offset + link.n_dof()];
     let c = link.section.semi_axes[0];
     out.clear();
-    for s in dynamics.section_loads_planned(y, plan) {
+    dynamics.section_loads_into(y, plan, reactions, loads);
+    for s in loads.iter() {
         let ext = s.surface(&link.section);
         let surface = link.section.axial_strain(&s.loads(), c, 0.0);
         out.extend_from_slice(&[link.surface_strain(qf, s.x), surface]);
@@ -121,14 +152,12 @@ impl LinkExtremes {
     /// (strictly larger or smaller values win: ties keep the earlier, then the
     /// smaller `x`).
     pub fn observe_profile(&mut self, t: f64, stations: &[f64], rec: &[f64]) {
-        let k = PROFILE_FIELDS.len();
-        let at = |i: usize, name: &str| rec[i * k + field(name)];
-        for (i, &x) in stations.iter().enumerate() {
+        for (&x, r) in stations.iter().zip(rec.chunks_exact(PROFILE_FIELDS.len())) {
             let e = |v: f64, angle: f64| Extreme { value: v, time: t, x, angle };
             self.take(&LinkExtremes {
-                max_principal_strain: e(at(i, "max_principal_strain"), at(i, "max_principal_angle")),
-                min_principal_strain: e(at(i, "min_principal_strain"), at(i, "min_principal_angle")),
-                max_von_mises: e(at(i, "von_mises_stress"), at(i, "von_mises_angle")),
+                max_principal_strain: e(r[MAX_PRINCIPAL], r[MAX_PRINCIPAL_ANGLE]),
+                min_principal_strain: e(r[MIN_PRINCIPAL], r[MIN_PRINCIPAL_ANGLE]),
+                max_von_mises: e(r[VON_MISES], r[VON_MISES_ANGLE]),
             });
         }
     }

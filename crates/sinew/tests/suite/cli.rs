@@ -677,7 +677,9 @@ fn run_is_deterministic() {
     let strip = |p: &Path| {
         let mut v = read_json(p);
         let o = v.as_object_mut().expect("summary is an object");
-        assert!(o.remove("wall_time").is_some() && o.remove("real_time_factor").is_some());
+        for timing in ["wall_time", "real_time_factor", "integration_wall_time", "integration_real_time_factor", "output_wall_time"] {
+            assert!(o.remove(timing).is_some(), "{timing} in summary.json");
+        }
         v
     };
     assert_eq!(strip(&a.join("summary.json")), strip(&b.join("summary.json")), "summary.json beyond the timing fields");
