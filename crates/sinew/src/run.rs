@@ -22,7 +22,7 @@ use sinew_scenario::{Excitation, Feedback, Scenario};
 use crate::files::FileSink;
 use crate::output;
 pub use crate::sample::{LinkPeak, Peak, TendonPeak};
-use crate::sample::{RunData, SampleBuilder};
+use crate::sample::{Evaluated, IntervalPeaks, RunData, SampleBuilder};
 
 /// Where a run's samples go besides its files: the live publication of
 /// `sinew-live` implements this (see `crate::live`). Calls come in order:
@@ -632,7 +632,7 @@ pub fn run_with_sink(
     let mut files = FileSink::create_as(out, &layout, scenario.output_format)?;
     let data_files = files.paths();
     let mut data = RunData::new(layout.clone());
-    let mut builder = SampleBuilder::new(model, &layout, probe);
+    drop(probe);
     let mut events = crate::events::ContactEvents::new(shape_names.clone(), object_names, model);
 
     let names = output::state_names(model);
@@ -687,7 +687,6 @@ pub fn run_with_sink(
     let mut seg_ends = breaks.clone();
     seg_ends.push(scenario.duration);
 
-    let mut exc = vec![0.0; model.muscles.len()];
     let mut last_y = y0.clone();
     if let Some(s) = sink.as_deref_mut() {
         s.started(&layout)?;
@@ -697,27 +696,31 @@ pub fn run_with_sink(
     // The default (publish_interval = output_interval) publishes every sample,
     // extra profile rows included, so a recorder rebuilds the files exactly.
     let publish_all = scenario.publish_interval <= scenario.output_interval * (1.0 + 1e-9);
-    // One output sample: build it once, hand it to every consumer.
-    let mut yo = y0.clone();
-    let mut prescribed = Vec::new();
-    let mut emit = |k: usize, t: f64, y: &[f64]| -> anyhow::Result<()> {
+    // One output state, evaluated on any output worker: the state reported
+    // (driven coordinates at their prescribed values, feedback excitations there).
+    let evaluate = |builder: &mut SampleBuilder<'_>, k: usize, t: f64, y: &mut Vec<f64>| -> anyhow::Result<Evaluated> {
+        let mut prescribed = Vec::new();
+        let mut exc = vec![0.0; model.muscles.len()];
         drive.prescribed_at(t, &mut prescribed);
-        // Driven coordinates are reported at their prescribed values.
-        yo.copy_from_slice(y);
-        drive.apply_to(t, model.n_coords, &mut yo);
-        let y = &yo[..];
-        // Feedback excitations at the state reported.
+        drive.apply_to(t, model.n_coords, y);
         drive.excitations_at(t, model.n_coords, y, &mut exc);
-        if is_sub[k] {
+        builder.evaluate(t, y, &exc, &drive.joint_torques, &prescribed, !is_sub[k])
+    };
+    // Then, in sample order, every consumer.
+    let mut peaks = IntervalPeaks::new(&layout);
+    let mut emit = |k: usize, y: &[f64], e: Evaluated| -> anyhow::Result<()> {
+        let t = e.t;
+        peaks.observe(t, &e.profiles);
+        let Some(mut row) = e.row else {
             // Between rows: only the bone-stress peaks of the next row see it.
-            return builder.observe(t, y, &exc, &drive.joint_torques, &prescribed);
-        }
-        builder.build(t, y, &exc, &drive.joint_torques, &prescribed)?;
-        events.observe(t, &builder.probe.ws.contacts);
-        files.row(&builder.row)?;
-        data.push_row(&builder.row);
+            return Ok(());
+        };
+        peaks.finish_row(&mut row);
+        events.observe(t, &e.contacts);
+        files.row(&row)?;
+        data.push_row(&row);
         if is_profile[k] {
-            for (f, p) in builder.profiles.iter().enumerate() {
+            for (f, p) in e.profiles.iter().enumerate() {
                 files.profile(t, f, p)?;
                 data.push_profile(t, f, p);
             }
@@ -726,7 +729,7 @@ pub fn run_with_sink(
         if let Some(s) = sink.as_deref_mut() {
             let last = k + 1 == times.len();
             if publish_all || t >= next_publish - 1e-9 * scenario.publish_interval || last {
-                s.sample(published, &builder.row, is_profile[k].then_some(builder.profiles.as_slice()))?;
+                s.sample(published, &row, is_profile[k].then_some(e.profiles.as_slice()))?;
                 published += 1;
                 next_publish = ((t / scenario.publish_interval + 1e-9).floor() + 1.0) * scenario.publish_interval;
             }
@@ -738,29 +741,52 @@ pub fn run_with_sink(
     let progress = progress_bar(options.progress, scenario.duration);
     let system = System { dynamics: new_dynamics()?, drive: &drive, exc: vec![0.0; model.muscles.len()], prescribed: Vec::new() };
     let start = Instant::now();
-    // The integrator runs on its own thread and hands each output state over a
-    // bounded channel; this thread builds the samples (stress recovery) and
-    // writes and publishes them, in order, so the outputs are those of a
-    // sequential run bit for bit.
+    // The integrator runs on its own thread and hands each output state over
+    // bounded channels to the output workers in turn (sample k to worker
+    // k mod W), each with its own dynamics; this thread takes their results in
+    // sample order and writes and publishes them, so the outputs are those of
+    // a sequential run bit for bit, whatever W.
+    let workers = output_workers();
     let job = Integration { system, method, tol: &tol, solver: &solver, y0: &y0, times: &times, seg_ends: &seg_ends, progress: &progress };
     let (integrated, output_failure, output_time) = std::thread::scope(|scope| {
-        let (tx, rx) = std::sync::mpsc::sync_channel::<(usize, f64, Vec<f64>)>(SAMPLE_QUEUE);
-        let (recycle_tx, recycle_rx) = std::sync::mpsc::channel::<Vec<f64>>();
-        let integrator = scope.spawn(move || job.run(&tx, &recycle_rx));
+        let mut to_workers = Vec::new();
+        let mut from_workers = Vec::new();
+        for _ in 0..workers {
+            let (tx, rx) = std::sync::mpsc::sync_channel::<(usize, f64, Vec<f64>)>(SAMPLE_QUEUE);
+            let (rtx, rrx) = std::sync::mpsc::sync_channel::<anyhow::Result<(Vec<f64>, Evaluated)>>(SAMPLE_QUEUE);
+            let evaluate = &evaluate;
+            let layout = &layout;
+            scope.spawn(move || {
+                let mut builder = match new_dynamics() {
+                    Ok(d) => SampleBuilder::new(model, layout, d),
+                    Err(e) => return drop(rtx.send(Err(e))),
+                };
+                while let Ok((k, t, mut y)) = rx.recv() {
+                    let result = evaluate(&mut builder, k, t, &mut y).map(|e| (y, e));
+                    let failed = result.is_err();
+                    if rtx.send(result).is_err() || failed {
+                        return;
+                    }
+                }
+            });
+            to_workers.push(tx);
+            from_workers.push(rrx);
+        }
+        let integrator = scope.spawn(move || job.run(&to_workers));
         let mut output_failure = None;
         let mut output_time = 0.0;
-        while let Ok((k, t, y)) = rx.recv() {
+        for k in 0..times.len() {
+            let Ok(result) = from_workers[k % workers].recv() else { break };
             let busy = Instant::now();
-            let result = emit(k, t, &y);
+            let result = result.and_then(|(y, e)| emit(k, &y, e));
             output_time += busy.elapsed().as_secs_f64();
             if let Err(e) = result {
-                // Stops the integrator at its next sample.
+                // Stops the workers and the integrator at their next sample.
                 output_failure = Some(e);
                 break;
             }
-            let _ = recycle_tx.send(y);
         }
-        drop(rx);
+        drop(from_workers);
         (integrator.join(), output_failure, output_time)
     });
     let integrated = integrated.map_err(|_| anyhow::anyhow!("the integrator thread panicked"))?;
@@ -838,8 +864,14 @@ fn rate(simulated: f64, wall: f64) -> f64 {
     if wall > 0.0 { simulated / wall } else { f64::INFINITY }
 }
 
-/// Output states the integrator may run ahead of the output thread.
-const SAMPLE_QUEUE: usize = 256;
+/// Output states the integrator may run ahead of each output worker.
+const SAMPLE_QUEUE: usize = 128;
+
+/// Output workers: one per core the process may use (at least one, at most
+/// four), beside the integrator's thread and the writing thread.
+fn output_workers() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get()).clamp(1, 4)
+}
 
 /// The integration of a run, as its own thread runs it: every segment between
 /// excitation discontinuities, each output state sent as `(index into times,
@@ -866,17 +898,14 @@ struct Integrated {
 }
 
 impl Integration<'_, '_> {
-    /// Integrate, sending the state at every output time (the one at t = 0 first);
-    /// `recycle` hands back the vectors already written, so the run allocates none per sample.
-    fn run(mut self, tx: &std::sync::mpsc::SyncSender<(usize, f64, Vec<f64>)>, recycle: &std::sync::mpsc::Receiver<Vec<f64>>) -> Integrated {
+    /// Integrate, sending the state at every output time `k` (the one at t = 0
+    /// first) to `workers[k mod W]`.
+    fn run(mut self, workers: &[std::sync::mpsc::SyncSender<(usize, f64, Vec<f64>)>]) -> Integrated {
         let start = Instant::now();
         let mut waited = 0.0;
         let mut send = |k: usize, t: f64, y: &[f64]| -> anyhow::Result<()> {
-            let mut v = recycle.try_recv().unwrap_or_default();
-            v.clear();
-            v.extend_from_slice(y);
             let at = Instant::now();
-            let sent = tx.send((k, t, v));
+            let sent = workers[k % workers.len()].send((k, t, y.to_vec()));
             waited += at.elapsed().as_secs_f64();
             sent.map_err(|_| anyhow::anyhow!("the output stopped"))
         };

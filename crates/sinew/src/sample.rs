@@ -42,28 +42,38 @@ use crate::output::{self, LinkStrain};
 use crate::stress::{self, LinkExtremes};
 
 /// Turns the integrator's state into samples (a second `Dynamics` with its own
-/// workspace, so output never disturbs the integration).
+/// workspace, so output never disturbs the integration). Each state is
+/// evaluated on its own ([`SampleBuilder::evaluate`]), so states can be
+/// evaluated on several threads; the peaks between rows are then taken in
+/// order ([`IntervalPeaks`]).
 pub(crate) struct SampleBuilder<'a> {
     model: &'a Model,
-    pub(crate) probe: Dynamics<'a>,
+    probe: Dynamics<'a>,
     scratch: Vec<f64>,
-    /// The row of the last sample.
-    pub(crate) row: Vec<f64>,
-    /// Profile record ([`stress::PROFILE_FIELDS`] per station) of each link at the last state observed.
-    pub(crate) profiles: Vec<Vec<f64>>,
-    /// Stations of each link.
-    stations: Vec<Vec<f64>>,
-    /// Section-load constants at those stations.
+    /// Section-load constants at the stations of each link.
     plans: Vec<sinew_dynamics::SectionPlan>,
-    /// Per link, the extremes over the states observed since the last row.
-    interval: Vec<LinkExtremes>,
     /// Per joint: whether some flexible link carries it (the reactions the
     /// section loads need between rows).
     carried: Vec<bool>,
-    /// Joint reactions at the last state observed (scratch).
+    /// Joint reactions at the last state evaluated (scratch).
     reactions: Vec<stress::Reaction>,
     /// Section loads of one link (scratch).
     loads: Vec<sinew_dynamics::SectionLoads>,
+    /// Placeholder extremes for the row (the merge writes the real ones).
+    no_extremes: Vec<LinkExtremes>,
+}
+
+/// One output state evaluated: what the in-order merge needs.
+pub(crate) struct Evaluated {
+    /// Time [s].
+    pub t: f64,
+    /// The row (its recovered-stress columns still to be filled by
+    /// [`IntervalPeaks::finish_row`]); `None` for a state between rows.
+    pub row: Option<Vec<f64>>,
+    /// Profile record ([`stress::PROFILE_FIELDS`] per station) of each link.
+    pub profiles: Vec<Vec<f64>>,
+    /// The contacts at this state (rows only).
+    pub contacts: Vec<sinew_dynamics::contact::ContactRecord>,
 }
 
 impl<'a> SampleBuilder<'a> {
@@ -71,53 +81,75 @@ impl<'a> SampleBuilder<'a> {
         let plans: Vec<sinew_dynamics::SectionPlan> = layout.links.iter().enumerate().map(|(f, l)| probe.section_plan(f, &l.stations)).collect();
         let carried = (0..model.joints.len()).map(|j| plans.iter().any(|p| p.carried()[j])).collect();
         SampleBuilder {
-            carried,
-            reactions: Vec::with_capacity(model.joints.len()),
-            loads: Vec::new(),
             model,
             probe,
             scratch: vec![0.0; model.n_states()],
-            row: Vec::with_capacity(layout.header.len()),
-            profiles: layout.links.iter().map(|l| vec![0.0; l.profile_len()]).collect(),
-            stations: layout.links.iter().map(|l| l.stations.clone()).collect(),
             plans,
-            interval: vec![LinkExtremes::empty(); layout.links.len()],
+            carried,
+            reactions: Vec::with_capacity(model.joints.len()),
+            loads: Vec::new(),
+            no_extremes: vec![LinkExtremes::empty(); layout.links.len()],
         }
     }
 
-    /// Evaluate at `(t, y)` and take the bone stresses into the extremes of the
-    /// current interval (a state between rows): one evaluation and the reactions
-    /// of the carried joints only, shared by every link's stations.
-    pub(crate) fn observe(&mut self, t: f64, y: &[f64], exc: &[f64], joint_torques: &[f64], prescribed: &[sinew_dynamics::Prescribed]) -> anyhow::Result<()> {
+    /// Evaluate at `(t, y)` with excitations `exc` and extra joint torques: one
+    /// evaluation of the derivatives, the joint reactions (every joint's for a
+    /// row, which has them all; between rows only the carried joints', which
+    /// the stations need), and each link's profile from them.
+    pub(crate) fn evaluate(&mut self, t: f64, y: &[f64], exc: &[f64], joint_torques: &[f64], prescribed: &[sinew_dynamics::Prescribed], row: bool) -> anyhow::Result<Evaluated> {
         self.probe.derivatives(y, Inputs { excitations: exc, joint_torques, prescribed }, &mut self.scratch)?;
-        self.probe.joint_reactions_into(y, Some(&self.carried), &mut self.reactions);
-        self.observe_stress(t, y);
-        Ok(())
-    }
-
-    /// The profiles of every link at `y` (after the evaluation and the reactions
-    /// there) into the extremes of the current interval.
-    fn observe_stress(&mut self, t: f64, y: &[f64]) {
-        for f in 0..self.model.flexible.len() {
-            stress::profile(&self.probe, y, f, &self.plans[f], &self.reactions, &mut self.loads, &mut self.profiles[f]);
-            self.interval[f].observe_profile(t, &self.stations[f], &self.profiles[f]);
+        self.probe.joint_reactions_into(y, if row { None } else { Some(&self.carried) }, &mut self.reactions);
+        let mut profiles = Vec::with_capacity(self.plans.len());
+        for (f, plan) in self.plans.iter().enumerate() {
+            let mut p = Vec::new();
+            stress::profile(&self.probe, y, f, plan, &self.reactions, &mut self.loads, &mut p);
+            profiles.push(p);
         }
-    }
-
-    /// Evaluate the row at `(t, y)` with excitations `exc` and extra joint
-    /// torques; its stress columns are the extremes since the previous row,
-    /// this state included. The profiles at `y` are then in `self.profiles`.
-    pub(crate) fn build(&mut self, t: f64, y: &[f64], exc: &[f64], joint_torques: &[f64], prescribed: &[sinew_dynamics::Prescribed]) -> anyhow::Result<()> {
-        self.probe.derivatives(y, Inputs { excitations: exc, joint_torques, prescribed }, &mut self.scratch)?;
-        // Every joint's reaction: the row has them all, the stations the carried ones.
-        self.probe.joint_reactions_into(y, None, &mut self.reactions);
-        self.observe_stress(t, y);
-        let model = self.model;
-        let strains: Vec<LinkStrain> = output::link_strains(model, y);
+        if !row {
+            return Ok(Evaluated { t, row: None, profiles, contacts: Vec::new() });
+        }
+        let strains: Vec<LinkStrain> = output::link_strains(self.model, y);
         let energy = self.probe.energy_after_evaluation(y)?;
-        output::timeseries_row(&self.probe, t, y, exc, &energy, &strains, &self.interval, &self.reactions, &mut self.row);
+        let mut r = Vec::new();
+        output::timeseries_row(&self.probe, t, y, exc, &energy, &strains, &self.no_extremes, &self.reactions, &mut r);
+        Ok(Evaluated { t, row: Some(r), profiles, contacts: self.probe.ws.contacts.clone() })
+    }
+}
+
+/// The recovered bone-stress extremes since the last row, taken in sample
+/// order: each row's stress columns hold the extremes over the states
+/// between it and the previous row, its own included.
+pub(crate) struct IntervalPeaks {
+    stations: Vec<Vec<f64>>,
+    interval: Vec<LinkExtremes>,
+    /// Per link: the index in the row of its first [`stress::SERIES_COLUMNS`] value.
+    offsets: Vec<usize>,
+}
+
+impl IntervalPeaks {
+    pub(crate) fn new(layout: &Layout) -> Self {
+        IntervalPeaks {
+            stations: layout.links.iter().map(|l| l.stations.clone()).collect(),
+            interval: vec![LinkExtremes::empty(); layout.links.len()],
+            offsets: layout.links.iter().map(|l| layout.column(&format!("{}.{}", l.name, stress::SERIES_COLUMNS[0])).unwrap_or(usize::MAX)).collect(),
+        }
+    }
+
+    /// Take the profiles of one state (time `t`) into the current interval.
+    pub(crate) fn observe(&mut self, t: f64, profiles: &[Vec<f64>]) {
+        for ((e, x), p) in self.interval.iter_mut().zip(&self.stations).zip(profiles) {
+            e.observe_profile(t, x, p);
+        }
+    }
+
+    /// Write the interval's extremes into `row` and start the next interval.
+    pub(crate) fn finish_row(&mut self, row: &mut [f64]) {
+        for (e, &o) in self.interval.iter().zip(&self.offsets) {
+            if let Some(v) = row.get_mut(o..o + stress::SERIES_COLUMNS.len()) {
+                v.copy_from_slice(&e.row_values());
+            }
+        }
         self.interval.fill(LinkExtremes::empty());
-        Ok(())
     }
 }
 

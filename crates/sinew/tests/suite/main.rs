@@ -3,6 +3,7 @@
 //! `cargo test --release --test suite <module>::` runs one of them.
 
 mod cli;
+mod columnar;
 mod draw;
 mod hostile;
 mod live;
