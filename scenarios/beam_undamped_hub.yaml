@@ -16,7 +16,6 @@ output_interval: 0.01         # s
 strain_profile_interval: 0.5  # s
 drives:
   hub: { kind: ramp_velocity, from: 0.0, rate: 2.0, start: 0.0, end: 10.0 }   # rad, rad/s, s, s
-integrator:
-  method: bdf
+integrator:                   # method: the default, radau5 (BENCHMARKS.md: BDF takes 13x the steps here)
   rtol: 1.0e-6
   atol: 1.0e-8

@@ -222,7 +222,6 @@ impl OutputFormat {
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Deserialize)]
 pub enum MethodName {
     /// `bdf`: variable-order BDF (stiff).
-    #[default]
     #[serde(rename = "bdf")]
     Bdf,
     /// `esdirk34`: ESDIRK 3(4) (stiff, single step).
@@ -235,7 +234,10 @@ pub enum MethodName {
     #[serde(rename = "tsit45")]
     Tsit45,
     /// `radau5` (also `radau`): Radau IIA of order 5 (stiff, L-stable, single
-    /// step; Hairer & Wanner's RADAU5).
+    /// step; Hairer & Wanner's RADAU5). The default: on undamped and lightly
+    /// damped bones it takes several times fewer steps than BDF at equal error
+    /// (BDF above order 2 is not A-stable; `BENCHMARKS.md`).
+    #[default]
     #[serde(rename = "radau5", alias = "radau")]
     Radau5,
 }
@@ -275,7 +277,7 @@ impl std::str::FromStr for MethodName {
 /// Integrator choice and tolerances (mapped onto the integrator crate by the runner).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IntegratorSettings {
-    /// Method (default `bdf`).
+    /// Method (default `radau5`).
     pub method: MethodName,
     /// Relative tolerance (> 0, default 1e-6).
     pub rtol: f64,
@@ -325,7 +327,7 @@ impl JacobianName {
 impl Default for IntegratorSettings {
     fn default() -> Self {
         Self {
-            method: MethodName::Bdf,
+            method: MethodName::default(),
             rtol: DEFAULT_RTOL,
             atol: DEFAULT_ATOL,
             max_step: None,
