@@ -139,8 +139,9 @@ pub struct Summary {
     pub integration_wall_time: f64,
     /// `end_time / integration_wall_time`: the integrator alone.
     pub integration_real_time_factor: f64,
-    /// Wall-clock time spent building, writing and publishing the samples (on
-    /// its own thread, beside the integration) [s].
+    /// Wall-clock time the writing thread spent merging the samples in order,
+    /// writing and publishing them, beside the integration and the output
+    /// workers' evaluation of the samples [s].
     pub output_wall_time: f64,
 }
 
