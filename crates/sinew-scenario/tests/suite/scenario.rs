@@ -278,7 +278,7 @@ fn sine_is_clamped_and_defaults_apply() {
     assert!((s.excitation_at("biceps", 0.75) - 0.3).abs() < 1e-12);
     assert!((s.excitation_at("biceps", 0.0) - 0.8).abs() < 1e-12);
     assert_eq!(s.integrator, IntegratorSettings::default());
-    assert_eq!(s.integrator.method, MethodName::Bdf);
+    assert_eq!(s.integrator.method, MethodName::Radau5);
     // Default strain profile interval: 10 × output_interval.
     assert!((s.strain_profile_interval - 0.1).abs() < 1e-15);
     assert_eq!(s.strain_profile_times().len(), 11);
