@@ -197,3 +197,46 @@ fn an_off_axis_insertion_makes_the_moment_jump_by_the_applied_moment_at_its_poin
         assert!((jump - c * ft).abs() <= 1e-9 * c * ft, "moment jump {jump} N m at the insertion, applied {} N m", c * ft);
     }
 }
+
+/// Regression of the output's shortcuts against the straightforward evaluation,
+/// bit for bit (the physics is the closed forms above): on the arm (8 bodies,
+/// both bones flexible, 12 muscles on paths), in motion, the section loads from
+/// the reactions of only the joints a bone carries
+/// ([`Dynamics::section_loads_planned`]) equal those from every joint's reaction
+/// ([`Dynamics::joint_reactions`]), and the carried joints' reactions are those
+/// of the full computation.
+#[test]
+fn loads_from_the_carried_joints_reactions_equal_those_from_all_reactions() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let model = sinew_model::load(&root.join("models/arm_shoulder/arm_shoulder.yaml")).expect("arm model");
+    let n = model.n_coords;
+    // A moving, flexed state: every coordinate and speed nonzero.
+    let q: Vec<f64> = (0..n).map(|i| 0.05 * (1.0 + i as f64).sin() * if i < model.n_joint_coords { 5.0 } else { 1e-2 }).collect();
+    let u: Vec<f64> = (0..n).map(|i| 0.3 * (2.0 + i as f64).cos() * if i < model.n_joint_coords { 1.0 } else { 1e-2 }).collect();
+    let y = sinew_dynamics::initial_state(&model, &q, &u, &vec![0.3; model.muscles.len()]).expect("initial state");
+    let mut d = Dynamics::new(&model);
+    let mut dy = vec![0.0; y.len()];
+    let exc = vec![0.5; model.muscles.len()];
+    let jt = vec![0.0; model.n_joint_coords];
+    d.derivatives(&y, Inputs { excitations: &exc, joint_torques: &jt, prescribed: &[] }, &mut dy).expect("derivatives");
+    let all = d.joint_reactions(&y);
+    for f in 0..model.flexible.len() {
+        let l = model.flexible[f].beam.length();
+        let stations = d.stress_stations(f, &(0..21).map(|i| l * i as f64 / 20.0).collect::<Vec<_>>());
+        let plan = d.section_plan(f, &stations);
+        let mut carried = Vec::new();
+        d.joint_reactions_into(&y, Some(plan.carried()), &mut carried);
+        assert!(plan.carried().iter().any(|&c| c), "link {f} carries a joint");
+        for (j, _) in plan.carried().iter().enumerate().filter(|(_, c)| **c) {
+            assert!(carried[j] == all[j], "link {f}, joint {j}: {:?} vs {:?}", carried[j], all[j]);
+        }
+        let mut from_all = Vec::new();
+        d.section_loads_into(&y, &plan, &all, &mut from_all);
+        let planned = d.section_loads_planned(&y, &plan);
+        assert_eq!(planned.len(), stations.len());
+        for (a, b) in planned.iter().zip(&from_all) {
+            assert!(a == b, "link {f} at x = {}: {a:?} vs {b:?}", a.x);
+        }
+        assert!(planned.iter().any(|s| s.moment.norm() > 0.0), "link {f}: loads all zero");
+    }
+}
