@@ -88,6 +88,12 @@ pub struct Musculotendon {
 /// Everything computed on the way to the state derivative, all SI.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct MuscleOutputs {
+    /// The activation the forces use \[-\], always in its admissible range: sinew's own
+    /// muscles `â = clamp(a, 0, 1)` of the activation state `a` (eq. 1.1 keeps the exact
+    /// `a` in `[0, 1]`; an integrator's error can carry it a round-off outside);
+    /// Thelen and Millard `clamp(a, a_min, 1)` as OpenSim's `getActivation`; DeGroote
+    /// the state as given (OpenSim does not clamp it).
+    pub activation: f64,
     /// Tendon force `F_t` \[N\] (eq. 1.2); the force the actuator applies to the skeleton.
     pub tendon_force: f64,
     /// Tendon length `l_t = l_mt - x` \[m\].
@@ -291,8 +297,10 @@ impl Musculotendon {
     ///
     /// Errors: any non-finite input ([`MuscleError::NonFinite`]); `x ≤ 0`
     /// ([`MuscleError::FiberCollapsed`]: the fiber would be at or past 90° pennation,
-    /// where eq. 1.3 loses meaning). The activation `a` is used as given (eq. 1.1 keeps
-    /// it in `[0, 1]` when it starts there).
+    /// where eq. 1.3 loses meaning). The force uses `â = clamp(a, 0, 1)`
+    /// ([`MuscleOutputs::activation`]); eq. 1.1's rate uses the state `a` as it is, so a
+    /// round-off excursion outside `[0, 1]` decays back (at `a < 0`, `u ≥ 0`:
+    /// `da/dt = (u − [β + (1 − β)u] a)/τ_act > 0`; at `a > 1`, `u ≤ 1`: `da/dt < 0`).
     pub fn derivatives(
         &self,
         u: f64,
@@ -330,12 +338,14 @@ impl Musculotendon {
         // As `fiber_forces`, with the constants.
         let l = l_m / self.optimal_fiber_length;
         let v = v_m / c.velocity_scale;
-        let f_act = a * self.max_isometric_force * self.active_fl.eval(l) * self.fv.eval(v);
+        let a_hat = a.clamp(0.0, 1.0);
+        let f_act = a_hat * self.max_isometric_force * self.active_fl.eval(l) * self.fv.eval(v);
         let f_pe = self.max_isometric_force * self.passive_fl.eval_normalized(l, c.passive_norm);
         let f_d = self.damping * v_m;
         let along = (f_act + f_pe + f_d) * cos_a;
         let xdd = (f_t - along) / self.mass;
         let out = MuscleOutputs {
+            activation: a_hat,
             tendon_force: f_t,
             tendon_length: l_t,
             tendon_strain: self.tendon.strain(l_t),
@@ -582,6 +592,53 @@ mod tests {
         let d_c = 0.609 * eps0 * t.slack_length;
         assert!(f > f_tc);
         t.slack_length + d_c + (f - f_tc) / (k_te * f_tc + k_tl)
+    }
+
+    /// An activation state an integrator carried out of `[0, 1]`: explicit Euler on eq. 1.1
+    /// with `u = 0` and a step `h = 1.5 τ_deact` multiplies `a` by `1 − h/τ_deact = −0.5`,
+    /// so `a = 1e-3` becomes `−5e-4`. The force and the reported activation use
+    /// `clamp(a, 0, 1)`: exactly 0 (and exactly the `a = 0` fiber acceleration) below,
+    /// exactly the `a = 1` force above; in range `F_act ∝ a` (ratio to round-off, 1e-14
+    /// relative: two products of the same factors). The rate uses the state itself, so the
+    /// excursion decays back: `da/dt = −a/τ_deact` for `u = 0` (closed form of eq. 1.1,
+    /// 1e-15 relative: one division), never stuck at a wrong value.
+    #[test]
+    fn activation_outside_its_range_is_clamped_in_force_and_output() {
+        let m = biclong();
+        let x = 0.1157; // l_m = l_o (no pennation)
+        let l_mt = x + m.tendon.slack_length * 1.02;
+        let (tau_act, tau_deact) = (m.activation.tau_act, m.activation.tau_deact);
+        let h = 1.5 * tau_deact;
+        let mut a = 1e-3;
+        let (d, _) = m.derivatives(0.0, [a, x, 0.0], l_mt).unwrap();
+        a += h * d[0];
+        assert!((a + 5e-4).abs() < 1e-15, "Euler overshoot {a}");
+        let (d_neg, out_neg) = m.derivatives(0.0, [a, x, 0.0], l_mt).unwrap();
+        let (d_zero, out_zero) = m.derivatives(0.0, [0.0, x, 0.0], l_mt).unwrap();
+        assert_eq!(out_neg.activation, 0.0);
+        assert_eq!(out_neg.active_force, 0.0);
+        assert_eq!(d_neg[2].to_bits(), d_zero[2].to_bits());
+        assert_eq!(out_neg.tendon_force.to_bits(), out_zero.tendon_force.to_bits());
+        assert!((d_neg[0] - (-a / tau_deact)).abs() <= 1e-15 * (a / tau_deact).abs(), "rate {}", d_neg[0]);
+        // Stable steps from there: |a| shrinks every step, the output stays exactly 0.
+        let mut prev = a.abs();
+        for _ in 0..100 {
+            let (d, out) = m.derivatives(0.0, [a, x, 0.0], l_mt).unwrap();
+            assert_eq!(out.activation, 0.0);
+            a += 1e-3 * d[0];
+            assert!(a.abs() < prev && a < 0.0, "a {a}");
+            prev = a.abs();
+        }
+        // Above 1 with u = 1: the force of a = 1, the rate pulls back (−(a − 1)/τ_act).
+        let (d_hi, out_hi) = m.derivatives(1.0, [1.0 + 1e-3, x, 0.0], l_mt).unwrap();
+        let (_, out_one) = m.derivatives(1.0, [1.0, x, 0.0], l_mt).unwrap();
+        assert_eq!(out_hi.activation, 1.0);
+        assert_eq!(out_hi.active_force.to_bits(), out_one.active_force.to_bits());
+        assert!((d_hi[0] + 1e-3 / tau_act).abs() < 1e-9, "rate {}", d_hi[0]);
+        // In range: as given, force proportional.
+        let (_, out_mid) = m.derivatives(0.5, [0.4, x, 0.0], l_mt).unwrap();
+        assert_eq!(out_mid.activation, 0.4);
+        assert!((out_mid.active_force / out_one.active_force - 0.4).abs() < 1e-14);
     }
 
     /// At l_m = l_o, ẋ = 0, a = 1: f_l = f_v = 1, f_pe = 0, so the fiber force along the

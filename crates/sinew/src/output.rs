@@ -142,7 +142,8 @@ pub fn timeseries_row(
     for (i, o) in ws.muscles.iter().enumerate() {
         row.extend_from_slice(&[
             excitations[i],
-            y[2 * model.n_coords + 3 * i],
+            // The activation the forces use, in its range (not the raw state).
+            o.activation,
             o.fiber_length,
             o.fiber_velocity,
             o.pennation_angle,

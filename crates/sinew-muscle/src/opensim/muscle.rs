@@ -191,12 +191,14 @@ impl OpenSimMuscle {
 }
 
 impl OpenSimMuscleState {
-    /// The fields of sinew's [`MuscleOutputs`] from an OpenSim evaluation: tendon force,
+    /// The fields of sinew's [`MuscleOutputs`] from an OpenSim evaluation: activation
+    /// (`getActivation`), tendon force,
     /// length and strain, fiber length and velocity, pennation, active force
     /// (`getActiveFiberForce`), passive force (`getPassiveFiberElasticForce`), damping force
     /// (`getPassiveFiberDampingForce`) and fiber force along the tendon.
     pub fn outputs(&self) -> MuscleOutputs {
         MuscleOutputs {
+            activation: self.activation,
             tendon_force: self.tendon_force,
             tendon_length: self.tendon_length,
             tendon_strain: self.tendon_strain,
