@@ -11,6 +11,7 @@ mod driving;
 mod energy;
 mod evaluation_cache;
 mod feedback;
+mod figures;
 mod flexible_fields;
 mod forearm_claims;
 mod hostile_input;

@@ -39,13 +39,19 @@ pub fn write_figures(out: &Path, rec: &RunData) -> anyhow::Result<Vec<PathBuf>> 
     }
     if !rec.layout.muscles.is_empty() {
         let act = muscle_columns(rec, "activation");
+        let mut caption = vec!["a: the activation the muscle force uses, in its range [a_min, 1] (a_min = 0 for sinew's own muscles, eq. 1.1).".to_string()];
+        let still: Vec<String> = act.iter().filter(|(_, c)| min_max(c).is_some_and(|(lo, hi)| hi - lo <= 1e-9)).map(|(n, c)| format!("{n} = {}", short(c[0]))).collect();
+        if !still.is_empty() {
+            caption.push(format!("Constant over the run: {}.", still.join(", ")));
+        }
         write("activation.png".into(), time_figure(
             "Muscle activation a(t) (eq. 1.1)",
             "activation a [-]",
             &rec.t,
             &act,
-            YScale::Fixed(0.0, 1.0),
-            vec!["a: the activation the muscle force uses, in its range [a_min, 1] (a_min = 0 for sinew's own muscles, eq. 1.1).".into()],
+            // [0, 1] with 2 % margins, so lines at 0 or 1 are not hidden by the frame.
+            YScale::Fixed(-0.02, 1.02),
+            caption,
         ))?;
         let force = muscle_columns(rec, "tendon_force");
         write("tendon_force.png".into(), time_figure(
@@ -161,9 +167,9 @@ fn tip_deflection<'a>(rec: &'a RunData, tips: &'a [(String, Vec<f64>)]) -> Figur
     }
 }
 
-/// A printed number: 4 significant digits, `0` for zero.
+/// A printed number: 4 significant digits, `0` below 1e-12 in magnitude (round-off).
 fn short(v: f64) -> String {
-    if v == 0.0 {
+    if v.abs() < 1e-12 {
         "0".into()
     } else if v.abs() >= 1e-3 && v.abs() < 1e5 {
         let d = (3 - v.abs().log10().floor() as i32).clamp(0, 6) as usize;
