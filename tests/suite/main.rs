@@ -4,6 +4,7 @@
 
 mod common;
 mod arm_shoulder_model;
+mod budget;
 mod contact;
 mod custom_joints;
 mod convergence;

@@ -108,6 +108,8 @@ pub struct Scenario {
     pub excitations: BTreeMap<String, Excitation>,
     /// Integrator choice and tolerances.
     pub integrator: IntegratorSettings,
+    /// The run's budget (`limits`): where a run that would not end is stopped.
+    pub limits: RunLimits,
     /// Override of the model's gravity vector \[m/s²\] in the world frame.
     pub gravity: Option<[f64; 3]>,
     /// Constant extra torques (forces for prismatic joints) by joint name \[N·m\].
@@ -257,6 +259,23 @@ pub struct IntegratorSettings {
     /// Where the implicit methods' Newton Jacobian comes from (default `model`).
     pub jacobian: JacobianName,
 }
+
+/// A run's budget (`limits` in the scenario): a run exceeding it stops there, as a
+/// failed integration that keeps everything written up to that time. Both default to
+/// no limit.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RunLimits {
+    /// Wall-clock time the integration may take \[s\] (> 0; not reproducible: the same
+    /// run may stop at another simulated time on another machine or under other load).
+    pub max_wall_time: Option<f64>,
+    /// Evaluations of the equations of motion the integrator may request (≥ 1; its
+    /// finite-difference Jacobians included). Reproducible: the same run always stops at
+    /// the same point.
+    pub max_rhs_evaluations: Option<u64>,
+}
+
+/// Largest `limits.max_wall_time` \[s\]: a year.
+const MAX_WALL_TIME: f64 = 3.2e7;
 
 /// The Jacobian of the implicit methods, by the name used in scenario files.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Deserialize)]
@@ -866,6 +885,7 @@ impl Checker {
         }
 
         let integrator = self.integrator(raw.integrator.unwrap_or_default())?;
+        let limits = self.limits(raw.limits.unwrap_or_default())?;
 
         let gravity = match raw.gravity {
             Some(g) => {
@@ -947,6 +967,7 @@ impl Checker {
             initial_state,
             excitations,
             integrator,
+            limits,
             gravity,
             extra_joint_torques,
             drives,
@@ -1010,6 +1031,17 @@ impl Checker {
             max_step,
             jacobian: raw.jacobian.unwrap_or_default(),
         })
+    }
+
+    fn limits(&self, raw: raw::RawLimits) -> Result<RunLimits, ScenarioError> {
+        let max_wall_time = match raw.max_wall_time {
+            Some(t) => Some(self.positive_in("limits.max_wall_time", t, "a wall-clock time [s]", 1e-6, MAX_WALL_TIME)?),
+            None => None,
+        };
+        if raw.max_rhs_evaluations == Some(0) {
+            return Err(self.invalid("limits.max_rhs_evaluations", "a whole number of evaluations >= 1", "0"));
+        }
+        Ok(RunLimits { max_wall_time, max_rhs_evaluations: raw.max_rhs_evaluations })
     }
 
     /// `end` of a movement over `[start, end]`: finite and > `start`.

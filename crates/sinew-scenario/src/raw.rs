@@ -69,6 +69,8 @@ pub(crate) struct RawScenario {
     #[serde(default)]
     pub integrator: Option<RawIntegrator>,
     #[serde(default)]
+    pub limits: Option<RawLimits>,
+    #[serde(default)]
     pub gravity: Option<[f64; 3]>,
     #[serde(default)]
     pub extra_joint_torques: Option<NamedMap<f64>>,
@@ -263,6 +265,15 @@ pub(crate) struct RawIntegrator {
     pub max_step: Option<f64>,
     #[serde(default)]
     pub jacobian: Option<crate::JacobianName>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a limits mapping { max_wall_time, max_rhs_evaluations }")]
+pub(crate) struct RawLimits {
+    #[serde(default)]
+    pub max_wall_time: Option<f64>,
+    #[serde(default)]
+    pub max_rhs_evaluations: Option<u64>,
 }
 
 // ---------------------------------------------------------------------------

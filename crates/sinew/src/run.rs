@@ -727,7 +727,9 @@ pub fn run_with_sink(
     let progress = progress_bar(options.progress, scenario.duration);
     let start = Instant::now();
     emit(0, 0.0, &y0)?;
-    let mut system = System { dynamics: new_dynamics()?, drive: &drive, exc: vec![0.0; model.muscles.len()], prescribed: Vec::new() };
+    let system = System { dynamics: new_dynamics()?, drive: &drive, exc: vec![0.0; model.muscles.len()], prescribed: Vec::new() };
+    let at = |f: &str| format!("{}:{}", path.display(), scenario.locate(f).map_or("?".to_string(), |l| l.to_string()));
+    let mut system = crate::budget::Budgeted::new(system, scenario.limits, at("limits.max_wall_time"), at("limits.max_rhs_evaluations"));
     let mut stats = Stats::default();
     let mut y = y0.clone();
     let mut t0 = 0.0;
