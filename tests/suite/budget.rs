@@ -11,7 +11,8 @@ fn with_limits(dir: &Path, limits: &str) -> PathBuf {
     let models = root.join("models");
     let text = text.replace("../models", models.to_str().unwrap());
     let text = if limits.is_empty() { text } else { format!("{text}\nlimits: {limits}\n") };
-    let path = dir.join(format!("budget_{}.yaml", limits.len()));
+    let stem: String = limits.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
+    let path = dir.join(format!("budget{stem}.yaml"));
     std::fs::write(&path, text).unwrap();
     path
 }
@@ -46,6 +47,16 @@ fn evaluation_budget_stops_the_run_and_keeps_its_rows() {
     let (a, b) = (lines(&dir.path().join("limited/timeseries.csv")), lines(&dir.path().join("free/timeseries.csv")));
     assert!(a.len() > 2, "rows kept: {}", a.len());
     assert_eq!(a[..], b[..a.len()], "the budget must not change the rows it lets through");
+
+    // The count is the integrator's own (docs/scenario-format.md): a budget of exactly
+    // rhs_evaluations + jacobian_rhs_evaluations of the unlimited run lets it complete,
+    // one fewer stops it.
+    let st = &free.summary.integrator.stats;
+    let used = st.rhs_evaluations + st.jacobian_rhs_evaluations;
+    let exact = with_limits(dir.path(), &format!("{{ max_rhs_evaluations: {used} }}"));
+    assert_eq!(run(&exact, &dir.path().join("exact")).expect("exactly enough").summary.status, "completed");
+    let short = with_limits(dir.path(), &format!("{{ max_rhs_evaluations: {} }}", used - 1));
+    assert!(run(&short, &dir.path().join("short")).is_err(), "one evaluation short");
 }
 
 /// A wall-clock limit of 1 µs is spent before the first step: row 0 is kept and the
