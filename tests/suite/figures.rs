@@ -89,7 +89,7 @@ fn run_without_contact_writes_no_contact_figure() {
 /// impacts the figures find are the peaks of the stop energy; they must be the rows
 /// where the elbow is furthest into the stop, the local minima of `elbow.q` (the
 /// elastic stop energy `k1/k2 e^{−k2(θ−θmin)}` falls monotonically with θ there, so
-/// both fall on the same output row: exact equality).
+/// both fall on the same output row: exact equality). The activations stay in range.
 #[test]
 fn joint_stop_impacts_are_the_deepest_rows_into_the_stop() {
     let dir = tempfile::tempdir().unwrap();
@@ -105,4 +105,10 @@ fn joint_stop_impacts_are_the_deepest_rows_into_the_stop() {
     assert_eq!(minima.len(), 2, "two swings into the stop in 1.3 s: {minima:?}");
     assert_eq!(impacts.iter().map(|i| i.t).collect::<Vec<_>>(), minima);
     assert!(impacts.iter().all(|i| i.what == "joint stop"));
+    // Unstimulated (u = 0), the activations sit at 0 with the integrator's round-off on
+    // the state; the reported activation (the one the force uses) never leaves [0, 1].
+    for m in ["biceps", "brachialis", "triceps"] {
+        let a = data.column(&format!("{m}.activation")).unwrap();
+        assert!(a.iter().all(|&v| (0.0..=1.0).contains(&v)), "{m}: {:?}", a.iter().copied().fold(f64::INFINITY, f64::min));
+    }
 }

@@ -146,7 +146,11 @@ fn joint_angles(rec: &RunData) -> Option<Figure<'_>> {
             Panel { y_label: format!("{what} [{unit}]"), scale: YScale::Auto { resolution: joint_resolution(&unit) }, series, markers: Vec::new() }
         })
         .collect();
-    let mut caption = vec!["Positive q as each joint's URDF axis (right-hand rule); a driven joint follows its prescribed q(t).".to_string()];
+    let any_driven = layout.joints.iter().any(|j| rec.column(&format!("{j}.drive_force")).is_some());
+    let mut caption = vec![format!(
+        "Positive q as each joint's URDF axis (right-hand rule){}.",
+        if any_driven { "; a driven joint follows its prescribed q(t) (scenario drives)" } else { "" }
+    )];
     if !constant.is_empty() {
         caption.push(format!("Constant over the run (not drawn): {}.", constant.join(", ")));
     }

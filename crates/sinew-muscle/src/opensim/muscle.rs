@@ -212,3 +212,26 @@ impl OpenSimMuscleState {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::opensim::thelen::{Thelen2003Muscle, ThelenParams};
+
+    /// A Thelen muscle (OpenSim's defaults, a_min = 0.01) whose activation state an
+    /// integrator carried below a_min or above 1 reports, and computes its forces with,
+    /// `clamp(a, a_min, 1)` exactly, as OpenSim's `getActivation` (the evaluation at the
+    /// clamped value is bitwise the same); in range the state is used as given.
+    #[test]
+    fn reported_activation_is_the_clamped_one() {
+        let m = OpenSimMuscle::Thelen2003(Thelen2003Muscle::new(ThelenParams::default()).unwrap());
+        let (l_m, l_mt) = (0.1, 0.1 + 0.2 * 1.01);
+        let at = |a: f64| m.evaluate(0.2, [a, l_m, 0.0], l_mt, 0.0).unwrap();
+        for (a, clamped) in [(0.001, 0.01), (-1e-9, 0.01), (1.0 + 1e-9, 1.0), (0.3, 0.3)] {
+            let (o, c) = (at(a).outputs(), at(clamped).outputs());
+            assert_eq!(o.activation, clamped, "a = {a}");
+            assert_eq!(o.active_force.to_bits(), c.active_force.to_bits(), "a = {a}");
+            assert_eq!(o.fiber_force_along_tendon.to_bits(), c.fiber_force_along_tendon.to_bits(), "a = {a}");
+        }
+    }
+}
