@@ -12,8 +12,8 @@
 //!   below the quantity's resolution ([`y_range`]): round-off noise (1e-22) is drawn
 //!   as the flat line it is, not blown up to fill the axis.
 //!
-//! The width is 1200 px; the height 600 px for one panel, 360 px more per extra panel,
-//! plus the caption. The text is set in DejaVu Sans, compiled into the binary
+//! The width is 1200 px; the height 560 px for one panel, 360 px more per extra panel,
+//! plus 22 px per caption line. The text is set in DejaVu Sans, compiled into the binary
 //! (`assets/DejaVuSans.ttf`, licence in `assets/DejaVuSans-LICENSE.txt`) and rasterised
 //! by `ab_glyph` (pure Rust): no system fonts, no fontconfig. Rendering is
 //! deterministic: the same inputs give the same bytes.
