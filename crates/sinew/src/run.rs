@@ -742,6 +742,8 @@ pub fn run_with_sink(
     let progress = progress_bar(options.progress, scenario.duration);
     let system = System { dynamics: new_dynamics()?, drive: &drive, exc: vec![0.0; model.muscles.len()], prescribed: Vec::new() };
     let start = Instant::now();
+    let at = |f: &str| format!("{}:{}", path.display(), scenario.locate(f).map_or("?".to_string(), |l| l.to_string()));
+    let system = crate::budget::Budgeted::new(system, scenario.limits, at("limits.max_wall_time"), at("limits.max_rhs_evaluations"));
     // The integrator runs on its own thread and hands each output state over
     // bounded channels to the output workers in turn (sample k to worker
     // k mod W), each with its own dynamics; this thread takes their results in
@@ -878,7 +880,7 @@ fn output_workers() -> usize {
 /// excitation discontinuities, each output state sent as `(index into times,
 /// t, y)`.
 struct Integration<'a, 'm> {
-    system: System<'m, &'a Drive>,
+    system: crate::budget::Budgeted<System<'m, &'a Drive>>,
     method: Method,
     tol: &'a Tolerances,
     solver: &'a SolverOptions,
