@@ -3,6 +3,7 @@
 
 pub mod error;
 pub mod law;
+pub mod points;
 pub mod shape;
 pub mod spec;
 pub mod world;
@@ -14,7 +15,8 @@ pub use law::{
 };
 pub use shape::{from_pose, to_pose, Shape};
 pub use spec::{pose_from_xyz_rpy, ContactSpec, EnvObjectSpec, EnvironmentSpec, ShapeSpec};
-pub use world::{BodyShape, ContactPoint, ContactWorld, EnvObject, FALLBACK_TOLERANCE};
+pub use points::{MaterialPoints, ROUNDING, SAMPLE_SPACING};
+pub use world::{BodyShape, ContactPoint, ContactWorld, EnvObject};
 
 /// Re-export of the rapier (f64) crate whose parry does the geometry.
 pub use rapier3d_f64;

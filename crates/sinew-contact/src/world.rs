@@ -1,13 +1,15 @@
 //! The contact world: body shapes against static environment objects.
 
 use nalgebra::{Isometry3, Vector3};
-use rapier3d_f64::glamx::DVec3;
+use nalgebra::Point3;
+use rapier3d_f64::glamx::{DQuat, DVec3};
 use rapier3d_f64::parry::math::Pose;
 use rapier3d_f64::parry::query;
 use rapier3d_f64::parry::shape::{Ball, SharedShape};
 
 use crate::error::ContactError;
 use crate::law::ContactParams;
+use crate::points::{self, MaterialPoints};
 use crate::shape::{to_na, to_pose, validate_pose, Shape};
 
 /// A static environment object: a shape at a fixed world pose with a contact
@@ -35,33 +37,74 @@ pub struct BodyShape {
     pub shape: Shape,
 }
 
-/// One point of the contact manifold of a body-shape / environment-object
-/// pair in penetration (a pair can have several, see [`ContactWorld::detect`]).
+/// One material point in penetration of a body-shape / environment-object
+/// pair (a pair can have many, see [`ContactWorld::detect`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactPoint {
     /// Index into the body shapes given to [`ContactWorld::new`].
     pub shape: usize,
     /// Index into the environment objects given to [`ContactWorld::new`].
     pub object: usize,
-    /// Point of the body surface inside the object, world frame [m]: a
-    /// candidate vertex moved by its radius against the normal, or the
-    /// pair's deepest point for the fallback.
+    /// Point of the body surface inside the object, world frame [m], on the
+    /// force's line of action: a body material point moved by its radius
+    /// against the normal, or an object material point projected onto the
+    /// body.
     pub point: Vector3<f64>,
     /// Unit normal, world frame: the direction the environment pushes the body.
     pub normal: Vector3<f64>,
-    /// Penetration depth δ > 0 [m].
+    /// Penetration depth δ > 0 [m] of the material point.
     pub depth: f64,
+    /// Weight `w` of the material point: its stiffness is `w k`
+    /// (see [`crate::points`]).
+    pub weight: f64,
 }
 
+impl ContactPoint {
+    /// Stored energy of this point, `w k δ^{n+1}/(n+1)` [J].
+    pub fn energy(&self, p: &ContactParams) -> f64 {
+        self.weight * p.stiffness * self.depth.powf(p.exponent + 1.0) / (p.exponent + 1.0)
+    }
+}
+
+/// Which shape's material points measure a pair's penetration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Side {
+    /// The body's points against the object (closed form for a plane).
+    Body,
+    /// The object's points (a sphere's centre, a capsule's axis, a mesh's
+    /// vertices) against the body.
+    Object,
+}
+
+/// A body shape compiled for detection.
 #[derive(Debug, Clone)]
-struct Compiled {
-    shape: SharedShape,
-    /// Pose of the parry shape in the user shape's local frame.
-    offset: Pose,
+struct BodyGeom {
     kind: &'static str,
+    /// Material points in the shape's local frame.
+    points: MaterialPoints,
+    /// The body as core ⊕ ball(`core_radius`) for the object's points: the
+    /// parry core and its pose in the shape's local frame.
+    core: SharedShape,
+    core_offset: Pose,
+    core_radius: f64,
+    /// Radius of a ball about the local origin holding the whole shape [m].
+    bound: f64,
 }
 
-/// Body shapes and environment objects, compiled once into parry geometry.
+/// An environment object compiled for detection.
+#[derive(Debug, Clone)]
+struct EnvGeom {
+    kind: &'static str,
+    shape: SharedShape,
+    /// World pose of the parry shape.
+    pose: Pose,
+    /// Material points in the world frame, for the pairs measured from the
+    /// object's side (sphere, capsule, mesh vertices).
+    points: Option<MaterialPoints>,
+}
+
+/// Body shapes and environment objects, compiled once into parry geometry
+/// and material points.
 ///
 /// Holds no state between calls of [`ContactWorld::detect`] (every call
 /// answers from the poses it is given), so results are deterministic and
@@ -70,14 +113,8 @@ struct Compiled {
 pub struct ContactWorld {
     body_shapes: Vec<BodyShape>,
     env: Vec<EnvObject>,
-    body_geom: Vec<Compiled>,
-    /// Per body shape: its core ⊕ ball decomposition (the candidate vertices), if it has one.
-    cores: Vec<Option<Core>>,
-    /// Scratch: the current shape's candidate vertices, world frame (kept between calls so
-    /// detection does not allocate).
-    verts: Vec<Vector3<f64>>,
-    /// World poses of the parry environment shapes (object pose ∘ offset).
-    env_geom: Vec<(Compiled, Pose)>,
+    body_geom: Vec<BodyGeom>,
+    env_geom: Vec<EnvGeom>,
 }
 
 impl ContactWorld {
@@ -98,8 +135,7 @@ impl ContactWorld {
                 ));
             }
             b.shape.validate(&ctx)?;
-            let (shape, offset) = b.shape.to_parry(true).map_err(|e| recontext(e, &ctx))?;
-            body_geom.push(Compiled { shape, offset, kind: b.shape.kind() });
+            body_geom.push(BodyGeom::of(&b.shape).map_err(|e| recontext(e, &ctx))?);
         }
         let mut env_geom = Vec::with_capacity(env.len());
         for (j, o) in env.iter().enumerate() {
@@ -108,11 +144,19 @@ impl ContactWorld {
             o.shape.validate(&ctx)?;
             o.params.validate(&ctx)?;
             let (shape, offset) = o.shape.to_parry(false).map_err(|e| recontext(e, &ctx))?;
-            let world = to_pose(&o.pose) * offset;
-            env_geom.push((Compiled { shape, offset, kind: o.shape.kind() }, world));
+            let local = match &o.shape {
+                Shape::Sphere { radius } => Some(points::sphere(*radius)),
+                Shape::Capsule { radius, length } => Some(points::capsule(*radius, *length)),
+                Shape::Mesh { vertices, .. } => Some(MaterialPoints { radius: 0.0, points: vertices.iter().map(|v| (*v, 1.0)).collect() }),
+                _ => None,
+            };
+            let points = local.map(|m| MaterialPoints {
+                radius: m.radius,
+                points: m.points.iter().map(|(p, w)| ((o.pose * Point3::from(*p)).coords, *w)).collect(),
+            });
+            env_geom.push(EnvGeom { kind: o.shape.kind(), shape, pose: to_pose(&o.pose) * offset, points });
         }
-        let cores = body_shapes.iter().map(|b| Core::of(&b.shape)).collect();
-        Ok(ContactWorld { body_shapes, env, body_geom, cores, verts: Vec::with_capacity(8), env_geom })
+        Ok(ContactWorld { body_shapes, env, body_geom, env_geom })
     }
 
     /// The body shapes, in the order given to [`ContactWorld::new`].
@@ -130,65 +174,49 @@ impl ContactWorld {
         self.env.get(object).map(|o| &o.params)
     }
 
+    /// The material points of body shape `shape` in its local frame
+    /// (see [`crate::points`]).
+    pub fn material_points(&self, shape: usize) -> Option<&MaterialPoints> {
+        self.body_geom.get(shape).map(|g| &g.points)
+    }
+
+    /// Stored contact energy of the points `detect` returned,
+    /// `Σ w k δ^{n+1}/(n+1)` [J]: the potential whose gradient the points'
+    /// normal forces are.
+    pub fn energy(&self, points: &[ContactPoint]) -> f64 {
+        points.iter().filter_map(|c| self.params(c.object).map(|p| c.energy(p))).sum()
+    }
+
     /// `poses[i]` is the world pose of body shape `i`'s local frame. Clears
-    /// `out`, then appends a contact manifold — one or more [`ContactPoint`]s
-    /// — for every body-shape / environment-object pair in penetration,
-    /// ordered by body shape index, then object index, then candidate index
-    /// (the fallback point, when present, last).
+    /// `out`, then appends the contact points of every body-shape /
+    /// environment-object pair, ordered by body shape, object, then
+    /// material point.
     ///
-    /// **Candidates.** Each body shape is a core ⊕ ball(r): a sphere is its
-    /// centre ⊕ radius, a capsule its axis segment ⊕ radius (candidates: the
-    /// two end points, −z then +z), a box its 8 corners with r = 0 (corner
-    /// `k` has local coordinates `(±hx, ±hy, ±hz)`, bit 0 of `k` the sign of
-    /// x, bit 1 of y, bit 2 of z; set = +). A candidate vertex `v` has depth
-    /// `δ = r − sd(v)`, `sd` the signed distance of `v` to the object
-    /// (negative inside), its point `v − r n̂` on the body surface and its
-    /// normal n̂ the object's outward surface normal at the projection of `v`.
-    /// Against a `Plane` `sd` is `n̂·(v − o)` in closed form; against a box,
-    /// sphere, capsule or cylinder it is parry's point projection (the
-    /// ball(r)-at-`v` contact query, exact signed distance to a convex
-    /// solid); against a mesh (a triangle surface, no inside) it is the
-    /// unsigned distance to the nearest triangle, so only candidates with
-    /// r > 0 (sphere, capsule) are used there.
+    /// **The potential.** Each pair's penetration is measured at a fixed set
+    /// of material points ([`crate::points`]), of one of the two shapes:
+    /// a point `p` of weight `w` on a core ⊕ ball(r) at signed distance
+    /// `sd(p)` from the other shape (negative inside) has depth
+    /// `δ = r − sd(p)`, stored energy `w k δ^{n+1}/(n+1)` and normal force
+    /// `w k δⁿ` along `∇sd` (the outward normal of the other shape at the
+    /// projection of `p`), which is minus the gradient of that energy. The
+    /// force of a pair is therefore the exact gradient of one potential,
+    /// a function of the poses alone: an elastic contact conserves energy
+    /// whatever the shapes' features do. Points enter at `δ = 0` with zero
+    /// force, and outside the other shape `sd` is continuously
+    /// differentiable (parry's projection onto a convex solid, or the
+    /// distance to a triangle surface), so the force is continuous while every
+    /// depth is below its point's radius `r`.
     ///
-    /// **Fallback.** The vertex set is exact for sphere, capsule and box on a
-    /// plane (the signed distance to a plane is linear, so its minimum over a
-    /// segment or box is at a vertex) and for a sphere against anything. For
-    /// a capsule or box against another object the deepest point can lie
-    /// between vertices (a box edge across a table edge, a capsule across a
-    /// box edge). Then the pair's single deepest point (depth `δ_p`, the
-    /// minimum translation distance) is added with the depth
-    /// `δ_f = δ_p − max(0, max_i δ_i) − ε` when that is positive, `ε` =
-    /// [`FALLBACK_TOLERANCE`] × the shape's size (absorbs the GJK/EPA error so
-    /// that a flat contact the vertices already describe does not gain a
-    /// spurious point). For a box against a box object the deepest point is
-    /// found by the separating-axis theorem (exact; parry's EPA could stop on
-    /// a wrong face when two level edges cross at right angles, see
-    /// `box_box_penetration`), otherwise by parry's `query::contact`
-    /// (GJK/EPA). Cylinders, body meshes (convex hulls) and boxes against
-    /// meshes have no candidates and get parry's deepest point with its full
-    /// depth, as before.
+    /// **Which side.** A plane, box, cylinder or mesh object is met by the
+    /// body's points (a plane in closed form `sd = n̂·(p − o)`, the others by
+    /// parry's projection of a ball of radius r at `p`); a sphere object, and
+    /// a capsule object against a box, cylinder or mesh body, by the object's
+    /// points against the body (core ⊕ ball); a body mesh (its convex hull,
+    /// r = 0) against a mesh object by the mesh's vertices.
     ///
-    /// **Continuity.** Candidate depths are continuous in the pose (signed
-    /// distance is 1-Lipschitz) and a candidate enters or leaves the set
-    /// only at δ = 0, so the summed force `Σ k δ^n` is continuous. The
-    /// fallback depth is continuous too (δ_p is continuous, and so is the max
-    /// of the vertex depths), but its point and normal are those of the
-    /// deepest feature, which can jump when the deepest feature changes.
-    ///
-    /// **Energy.** Alone (no candidate in contact), the fallback force is the
-    /// gradient of its stored energy `k δ_f^{n+1}/(n+1)` wherever the deepest
-    /// feature is unique (ε is a constant shift, and the point lies on the
-    /// line of action of `∇δ_p`): a bar's edge striking a table edge, elastic,
-    /// conserves total energy to the integrator's error (`tests/suite/contact.rs`
-    /// §7). With candidates in contact it is not: `δ_f` falls as the deepest
-    /// candidate's depth `δ_v` rises, but no force acts along `∇δ_v`, so an
-    /// elastic, frictionless motion changes the total energy (kinetic +
-    /// potentials + `Σ k δ^{n+1}/(n+1)`) at the rate `−k δ_fⁿ dδ_v/dt`. A
-    /// capsule with one end on a table top and its side on the table's edge
-    /// gains up to several times its drop energy that way, and with
-    /// restitution 0.5 and friction it keeps rocking instead of coming to
-    /// rest. See `docs/contact.md`.
+    /// A body-side point's `point` is `p − r n̂` on the body surface; an
+    /// object-side point's is the projection of the object's point onto the
+    /// body surface. Either lies on the force's line of action.
     ///
     /// Errors: `poses.len()` differs from the number of body shapes, a pose is
     /// not finite, or parry has no query for a pair (then `out` is left
@@ -203,225 +231,150 @@ impl ContactWorld {
                 poses.len(),
             ));
         }
-        let mut verts = std::mem::take(&mut self.verts);
         for (i, (g, iso)) in self.body_geom.iter().zip(poses).enumerate() {
             validate_pose("ContactWorld::detect", &format!("poses[{i}]"), iso)?;
-            let pose = to_pose(iso) * g.offset;
-            let core = self.cores[i].as_ref();
-            verts.clear();
-            if let Some(c) = &core {
-                verts.extend(c.local.iter().map(|p| iso * nalgebra::Point3::from(*p)).map(|p| p.coords));
-            }
-            for (j, (eg, epose)) in self.env_geom.iter().enumerate() {
+            for (j, eg) in self.env_geom.iter().enumerate() {
                 let unsupported = || ContactError::Unsupported { shape: i, shape_kind: g.kind, object: j, object_kind: eg.kind };
                 let env = &self.env[j];
-                let is_plane = matches!(env.shape, Shape::Plane);
-                let is_mesh = matches!(env.shape, Shape::Mesh { .. });
-                // Candidates used against this object.
-                let use_vertices = match &core {
-                    Some(c) => !(is_mesh && c.radius == 0.0),
-                    None => false,
-                };
-                let mut max_vertex_depth = 0.0f64;
-                if use_vertices {
-                    let Some(c) = &core else { continue };
-                    if is_plane {
-                        let n = env.pose.rotation * Vector3::z();
-                        let o = env.pose.translation.vector;
-                        for v in &verts {
-                            let depth = c.radius - n.dot(&(v - o));
-                            if depth > 0.0 {
-                                max_vertex_depth = max_vertex_depth.max(depth);
-                                out.push(ContactPoint { shape: i, object: j, point: v - c.radius * n, normal: n, depth });
-                            }
-                        }
-                    } else {
-                        let ball = Ball::new(c.radius);
-                        for v in &verts {
-                            let bpose = Pose::from_translation(DVec3::new(v.x, v.y, v.z));
-                            let hit = query::contact(epose, eg.shape.as_ref(), &bpose, &ball, 0.0).map_err(|_| unsupported())?;
-                            if let Some(h) = hit {
-                                let depth = -h.dist;
-                                if depth > 0.0 {
-                                    max_vertex_depth = max_vertex_depth.max(depth);
-                                    let n = to_na(h.normal1).normalize();
-                                    out.push(ContactPoint { shape: i, object: j, point: v - c.radius * n, normal: n, depth });
-                                }
-                            }
-                        }
+                let centre = iso.translation.vector;
+                if let Shape::Plane = env.shape {
+                    let n = env.pose.rotation * Vector3::z();
+                    if n.dot(&(centre - env.pose.translation.vector)) >= g.bound {
+                        continue;
                     }
-                }
-                // Fallback: parry's deepest point.
-                let exact = match &core {
-                    Some(c) => is_plane || c.kind == CoreKind::Point,
-                    None => false,
-                };
-                if exact && use_vertices {
+                    plane_points(i, j, g, iso, &env.pose, out);
                     continue;
                 }
-                let eps = if use_vertices { core.as_ref().map_or(0.0, |c| FALLBACK_TOLERANCE * c.size) } else { 0.0 };
-                // Box against box: the separating-axis theorem, exact (parry's EPA can stop
-                // on a wrong face of the Minkowski difference, see `box_box_penetration`).
-                let deepest = match (&self.body_shapes[i].shape, &env.shape) {
-                    (Shape::Box { half_extents: hb }, Shape::Box { half_extents: ha }) => box_box_penetration(&env.pose, ha, iso, hb),
-                    _ => query::contact(epose, eg.shape.as_ref(), &pose, g.shape.as_ref(), 0.0)
-                        .map_err(|_| unsupported())?
-                        .map(|c| (-c.dist, to_na(c.point2), to_na(c.normal1).normalize())),
-                };
-                if let Some((penetration, point, normal)) = deepest {
-                    let depth = penetration - max_vertex_depth - eps;
-                    if depth > 0.0 {
-                        out.push(ContactPoint { shape: i, object: j, point, normal, depth });
-                    }
+                // Cull: the body's bounding ball clear of the object.
+                let near = query::contact(&eg.pose, eg.shape.as_ref(), &ball_pose(&centre), &Ball::new(g.bound), 0.0).map_err(|_| unsupported())?;
+                if near.is_none() {
+                    continue;
+                }
+                match side(&self.body_shapes[i].shape, &env.shape) {
+                    Side::Body => body_points(i, j, g, iso, eg, out).map_err(|_| unsupported())?,
+                    Side::Object => object_points(i, j, g, iso, eg, out).map_err(|_| unsupported())?,
                 }
             }
         }
-        self.verts = verts;
         Ok(())
     }
 }
 
-/// Penetration of box `b` (world pose `pose_b`, half extents `hb`) into box `a`
-/// by the separating-axis theorem: `(depth, point, normal)` with `depth > 0`
-/// the minimum translation distance, `normal` the unit direction (from `a`
-/// to `b`) along which moving `b` by `depth` separates them, and `point` on
-/// `b`'s surface; `None` when they do not overlap.
-///
-/// For two convex polyhedra the minimum translation distance is attained on
-/// a face normal of either or on the cross product of an edge of each (the
-/// faces of their Minkowski difference), so the minimum of the 15 projection
-/// overlaps `r_a(L) + r_b(L) − |L·(c_b − c_a)|` is exact, and continuous in
-/// the poses (a minimum of continuous functions). Parry's GJK/EPA, used for
-/// other pairs, can terminate on a wrong face when the Minkowski difference
-/// has nearly coplanar faces (two boxes' edges crossing at right angles,
-/// both level: ~10 % of poses gave a depth 14 % short with a tilted normal),
-/// which made the fallback force jump and the integrator fail.
-///
-/// The point: for a face axis of `a`, the middle of `b`'s feature deepest
-/// along −normal (its corner, or the middle of its edge or face parallel to
-/// that face); for a face axis of `b`, the middle of `a`'s feature deepest
-/// along +normal, moved by `depth` onto `b`'s face; for an edge pair, the
-/// closest point of `b`'s edge to `a`'s edge. Face axes win ties.
-fn box_box_penetration(pose_a: &Isometry3<f64>, ha: &Vector3<f64>, pose_b: &Isometry3<f64>, hb: &Vector3<f64>) -> Option<(f64, Vector3<f64>, Vector3<f64>)> {
-    let axes = |p: &Isometry3<f64>| {
-        let r = p.rotation.to_rotation_matrix().into_inner();
-        [r.column(0).into_owned(), r.column(1).into_owned(), r.column(2).into_owned()]
-    };
-    let (a, b) = (axes(pose_a), axes(pose_b));
-    let (ca, cb) = (pose_a.translation.vector, pose_b.translation.vector);
-    let d = cb - ca;
-    let radius = |l: &Vector3<f64>, ax: &[Vector3<f64>; 3], h: &Vector3<f64>| (0..3).map(|i| h[i] * l.dot(&ax[i]).abs()).sum::<f64>();
-    // Round-off margin for ties between a face axis and an edge axis equal to it.
-    let tie = 1e-12 * (ha.amax() + hb.amax());
-    let mut best: Option<(f64, Vector3<f64>, usize)> = None;
-    for k in 0..15 {
-        let l = match k {
-            0..=2 => a[k],
-            3..=5 => b[k - 3],
-            _ => {
-                let c = a[(k - 6) / 3].cross(&b[(k - 6) % 3]);
-                let norm = c.norm();
-                if norm < 1e-9 {
-                    continue; // parallel edges: their axes are face axes already
-                }
-                c / norm
-            }
-        };
-        let s = l.dot(&d);
-        let overlap = radius(&l, &a, ha) + radius(&l, &b, hb) - s.abs();
-        if overlap <= 0.0 {
-            return None;
-        }
-        if best.is_none_or(|(o, _, _)| overlap < o - tie) {
-            best = Some((overlap, if s < 0.0 { -l } else { l }, k));
+/// Which shape's material points measure the pair (see [`ContactWorld::detect`]).
+fn side(body: &Shape, object: &Shape) -> Side {
+    match (body, object) {
+        (_, Shape::Sphere { .. }) => Side::Object,
+        (Shape::Sphere { .. } | Shape::Capsule { .. }, Shape::Capsule { .. }) => Side::Body,
+        (_, Shape::Capsule { .. }) => Side::Object,
+        (Shape::Mesh { .. }, Shape::Mesh { .. }) => Side::Object,
+        _ => Side::Body,
+    }
+}
+
+fn ball_pose(p: &Vector3<f64>) -> Pose {
+    Pose::from_translation(DVec3::new(p.x, p.y, p.z))
+}
+
+/// Body points against a plane: `sd = n̂·(p − o)`, closed form.
+fn plane_points(i: usize, j: usize, g: &BodyGeom, iso: &Isometry3<f64>, plane: &Isometry3<f64>, out: &mut Vec<ContactPoint>) {
+    let n = plane.rotation * Vector3::z();
+    let o = plane.translation.vector;
+    let r = g.points.radius;
+    for (p, w) in &g.points.points {
+        let v = (iso * Point3::from(*p)).coords;
+        let depth = r - n.dot(&(v - o));
+        if depth > 0.0 {
+            out.push(ContactPoint { shape: i, object: j, point: v - r * n, normal: n, depth, weight: *w });
         }
     }
-    let (depth, n, k) = best?;
-    // Middle of the feature of a box deepest along `dir` (components whose
-    // axis is perpendicular to `dir` left at the centre).
-    let support = |c: &Vector3<f64>, ax: &[Vector3<f64>; 3], h: &Vector3<f64>, dir: &Vector3<f64>| {
-        let mut p = *c;
-        for i in 0..3 {
-            let t = dir.dot(&ax[i]);
-            if t.abs() > 1e-9 {
-                p += h[i] * t.signum() * ax[i];
+}
+
+/// Body points against a box, cylinder, capsule or mesh object: parry's
+/// contact of a ball of radius r at each point with the object.
+fn body_points(i: usize, j: usize, g: &BodyGeom, iso: &Isometry3<f64>, eg: &EnvGeom, out: &mut Vec<ContactPoint>) -> Result<(), query::Unsupported> {
+    let r = g.points.radius;
+    let ball = Ball::new(r);
+    for (p, w) in &g.points.points {
+        let v = (iso * Point3::from(*p)).coords;
+        if let Some(h) = query::contact(&eg.pose, eg.shape.as_ref(), &ball_pose(&v), &ball, 0.0)? {
+            let depth = -h.dist;
+            if depth > 0.0 {
+                let n = to_na(h.normal1).normalize();
+                out.push(ContactPoint { shape: i, object: j, point: v - r * n, normal: n, depth, weight: *w });
             }
         }
-        p
-    };
-    let point = match k {
-        0..=2 => support(&cb, &b, hb, &-n),
-        3..=5 => support(&ca, &a, ha, &n) - depth * n,
-        _ => {
-            // Closest points of the lines pa + s ea and pb + t eb (the supporting edges).
-            let (i, j) = ((k - 6) / 3, (k - 6) % 3);
-            let (ea, eb) = (a[i], b[j]);
-            let (pa, pb) = (support(&ca, &a, ha, &n), support(&cb, &b, hb, &-n));
-            let w = pa - pb;
-            let c = ea.dot(&eb);
-            let s = ((c * eb.dot(&w) - ea.dot(&w)) / (1.0 - c * c)).clamp(-ha[i], ha[i]);
-            let t = (eb.dot(&w) + c * s).clamp(-hb[j], hb[j]);
-            pb + t * eb
-        }
-    };
-    Some((depth, point, n))
+    }
+    Ok(())
 }
 
-/// Relative tolerance of the fallback point (see [`ContactWorld::detect`]):
-/// the fallback depth is reduced by this times the body shape's size (its
-/// largest half extent, or capsule half length + radius), so GJK/EPA
-/// round-off on a contact the vertex candidates already describe adds no
-/// point. 1e-6 × a 0.1 m shape = ε = 0.1 µm.
-///
-/// It is a constant shift of the fallback depth: a body carried by the
-/// fallback alone rests ε deeper than `(W/k)^{1/n}` (measured in
-/// `tests/suite/contact.rs` §7), and at a given pose its force is `k (δ_p − ε)ⁿ`,
-/// short of `k δ_pⁿ` by ≈ `n k δ_p^{n−1} ε`, i.e. `n ε/δ_p` relative (2e-4 at
-/// δ_p = 0.75 mm, ε = 0.1 µm, n = 1.5).
-pub const FALLBACK_TOLERANCE: f64 = 1e-6;
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum CoreKind {
-    Point,
-    Segment,
-    Box,
-}
-
-/// A body shape as core ⊕ ball(radius): the core's vertices in the shape's
-/// local frame.
-#[derive(Debug, Clone)]
-struct Core {
-    kind: CoreKind,
-    local: Vec<Vector3<f64>>,
-    radius: f64,
-    /// Size scale of the shape [m].
-    size: f64,
-}
-
-impl Core {
-    fn of(shape: &Shape) -> Option<Core> {
-        match shape {
-            Shape::Sphere { radius } => Some(Core { kind: CoreKind::Point, local: vec![Vector3::zeros()], radius: *radius, size: *radius }),
-            Shape::Capsule { radius, length } => {
-                let a = 0.5 * length;
-                Some(Core {
-                    kind: CoreKind::Segment,
-                    local: vec![Vector3::new(0.0, 0.0, -a), Vector3::new(0.0, 0.0, a)],
-                    radius: *radius,
-                    size: a + radius,
-                })
+/// The object's points against the body's core ⊕ ball: a ball of radius
+/// `r_object + r_core` at each object point against the core.
+fn object_points(i: usize, j: usize, g: &BodyGeom, iso: &Isometry3<f64>, eg: &EnvGeom, out: &mut Vec<ContactPoint>) -> Result<(), query::Unsupported> {
+    let Some(m) = &eg.points else { return Ok(()) };
+    let core_pose = to_pose(iso) * g.core_offset;
+    let ball = Ball::new(m.radius + g.core_radius);
+    for (p, w) in &m.points {
+        if let Some(h) = query::contact(&core_pose, g.core.as_ref(), &ball_pose(p), &ball, 0.0)? {
+            let depth = -h.dist;
+            if depth > 0.0 {
+                let n = to_na(h.normal1).normalize();
+                let point = to_na(h.point1) + g.core_radius * n;
+                out.push(ContactPoint { shape: i, object: j, point, normal: -n, depth, weight: *w });
             }
+        }
+    }
+    Ok(())
+}
+
+impl BodyGeom {
+    fn of(shape: &Shape) -> Result<BodyGeom, ContactError> {
+        let id = Pose::IDENTITY;
+        let kind = shape.kind();
+        Ok(match shape {
+            Shape::Sphere { radius } => {
+                BodyGeom { kind, points: points::sphere(*radius), core: SharedShape::ball(*radius), core_offset: id, core_radius: 0.0, bound: *radius }
+            }
+            Shape::Capsule { radius, length } => BodyGeom {
+                kind,
+                points: points::capsule(*radius, *length),
+                core: SharedShape::capsule_z(0.5 * length, *radius),
+                core_offset: id,
+                core_radius: 0.0,
+                bound: 0.5 * length + radius,
+            },
             Shape::Box { half_extents: h } => {
-                let local = (0..8)
-                    .map(|k| {
-                        let s = |bit: usize| if k & (1 << bit) != 0 { 1.0 } else { -1.0 };
-                        Vector3::new(s(0) * h.x, s(1) * h.y, s(2) * h.z)
-                    })
-                    .collect();
-                Some(Core { kind: CoreKind::Box, local, radius: 0.0, size: h.amax() })
+                let m = points::rounded_box(h);
+                let c = h.add_scalar(-m.radius);
+                BodyGeom { kind, core: SharedShape::cuboid(c.x, c.y, c.z), core_offset: id, core_radius: m.radius, bound: h.norm(), points: m }
             }
-            _ => None,
-        }
+            Shape::Cylinder { radius, length } => {
+                let m = points::rounded_cylinder(*radius, *length);
+                let r = m.radius;
+                BodyGeom {
+                    kind,
+                    core: SharedShape::cylinder(0.5 * length - r, radius - r),
+                    // Rotation about x by +90° maps parry's y axis onto our z axis.
+                    core_offset: Pose::from_rotation(DQuat::from_rotation_x(std::f64::consts::FRAC_PI_2)),
+                    core_radius: r,
+                    bound: radius.hypot(0.5 * length),
+                    points: m,
+                }
+            }
+            Shape::Mesh { .. } => {
+                let (hull, _) = shape.to_parry(true)?;
+                let verts: Vec<Vector3<f64>> = hull.as_convex_polyhedron().map(|c| c.points().iter().map(|p| to_na(*p)).collect()).unwrap_or_default();
+                let bound = verts.iter().map(|v| v.norm()).fold(0.0, f64::max);
+                BodyGeom {
+                    kind,
+                    points: MaterialPoints { radius: 0.0, points: verts.into_iter().map(|v| (v, 1.0)).collect() },
+                    core: hull,
+                    core_offset: id,
+                    core_radius: 0.0,
+                    bound,
+                }
+            }
+            Shape::Plane => return Err(ContactError::invalid("", "shape", "a body shape", "plane")),
+        })
     }
 }
 

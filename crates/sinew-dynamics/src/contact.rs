@@ -2,9 +2,10 @@
 //! the static environment of a scenario, in a Rapier/parry collision world
 //! posed from the coupled kinematics of stage 1 ([`sinew_contact`]).
 //!
-//! A shape pair in contact has a manifold of one or more points
-//! ([`sinew_contact::ContactWorld::detect`]: a box's corners, a capsule's
-//! ends). Each point gets its own force (Hunt–Crossley normal force and
+//! A shape pair in contact has one or more material points in penetration
+//! ([`sinew_contact::ContactWorld::detect`]: a box's corners and edges, a
+//! capsule's ends and axis), their forces the gradient of one potential per
+//! pair. Each point gets its own force (Hunt–Crossley normal force and
 //! Hollars regularized Coulomb friction, both stateless, see
 //! `docs/contact.md`) from its own depth and point velocity, and each acts at
 //! its point of the body, so it enters Kane's equations as
@@ -58,8 +59,11 @@ pub struct ContactRecord {
     pub point: Vector3<f64>,
     /// Unit normal, world: the direction the environment pushes the body.
     pub normal: Vector3<f64>,
-    /// Penetration depth [m].
+    /// Penetration depth of the material point [m].
     pub depth: f64,
+    /// Weight of the material point: its stiffness is `weight ×` the
+    /// object's stiffness ([`sinew_contact::points`]).
+    pub weight: f64,
     /// Normal force magnitude [N].
     pub normal_force: f64,
     /// Total force on the body (normal + friction), world [N].
@@ -123,10 +127,11 @@ pub(crate) fn build(model: &Model, deps: &[Vec<usize>], anchors: &mut Vec<Anchor
 }
 
 impl ContactSet {
-    /// Contact stiffness energy of one record (one manifold point),
-    /// `k δ^{n+1}/(n+1)` [J]; the contact energy is its sum over all records.
+    /// Contact stiffness energy of one record (one material point),
+    /// `w k δ^{n+1}/(n+1)` [J]; the contact energy is its sum over all
+    /// records, the potential whose gradient the normal forces are.
     pub fn potential(&self, r: &ContactRecord) -> f64 {
-        self.world.params(r.object).map_or(0.0, |p| p.stiffness * r.depth.powf(p.exponent + 1.0) / (p.exponent + 1.0))
+        self.world.params(r.object).map_or(0.0, |p| r.weight * p.stiffness * r.depth.powf(p.exponent + 1.0) / (p.exponent + 1.0))
     }
 }
 
@@ -138,8 +143,8 @@ pub(crate) fn pose(origin: &Vector3<f64>, rot_frame: &nalgebra::Matrix3<f64>, of
 
 impl Dynamics<'_> {
     /// Stage 3, `frames ⇒ contact forces`: pose every collision shape, find
-    /// the penetrating pairs and their contact manifolds (several points per
-    /// pair), and add each point's contact force `F` (normal and friction
+    /// the penetrating pairs and their material points in penetration (several
+    /// per pair), and add each point's contact force `F` (normal and friction
     /// from that point's depth and velocity) at its point `p` to the
     /// generalized forces, `Q_r += V_p,r · F`.
     pub fn fwd_contact(&mut self) -> Result<(), DynamicsError> {
@@ -161,7 +166,9 @@ impl Dynamics<'_> {
                 let fr = self.anchor_frame(a);
                 let v = fr.vel + fr.omega.cross(&(c.point - fr.pos));
                 let Some(params) = set.world.params(c.object) else { continue };
-                let cf = sinew_contact::contact_force(params, c.depth, &v, &c.normal);
+                // The point's stiffness is its weight times the object's (friction scales with it).
+                let params = sinew_contact::ContactParams { stiffness: c.weight * params.stiffness, ..*params };
+                let cf = sinew_contact::contact_force(&params, c.depth, &v, &c.normal);
                 apply_point_force(fr, &self.anchor_deps[a], &c.point, &cf.total, gf.as_mut_slice());
                 self.ws.contacts.push(ContactRecord {
                     shape: c.shape,
@@ -169,6 +176,7 @@ impl Dynamics<'_> {
                     point: c.point,
                     normal: c.normal,
                     depth: c.depth,
+                    weight: c.weight,
                     normal_force: cf.normal,
                     force: cf.total,
                 });

@@ -183,7 +183,7 @@ mod tests {
     }
 
     fn rec(shape: usize, object: usize, x: f64, depth: f64, f: f64) -> ContactRecord {
-        ContactRecord { shape, object, point: Vector3::new(x, 0.0, -depth), normal: Vector3::z(), depth, normal_force: f, force: Vector3::new(0.0, 0.0, f) }
+        ContactRecord { shape, object, point: Vector3::new(x, 0.0, -depth), normal: Vector3::z(), depth, weight: 1.0, normal_force: f, force: Vector3::new(0.0, 0.0, f) }
     }
 
     /// Several points of one pair make one episode: summed force (peak and
