@@ -2,14 +2,12 @@
 //!
 //! Tolerances: sphere/plane and support-map/plane contacts are closed form in
 //! parry (support point along the normal), so depth and point are checked to
-//! 1e-12 m (round-off at 0.1 m scale). The capsule on a box top is now its
-//! two end points by point projection onto the cuboid (closed form), so it
-//! is checked to 1e-12 m too. (GJK/EPA pairs, the fallback of
-//! `tests/suite/manifold.rs`, would be checked to 1e-6 m and 1e-6 in the normal, EPA's
-//! convergence tolerance at this scale.)
+//! 1e-12 m (round-off at 0.1 m scale). Material points against a box are
+//! parry's point projection onto the cuboid (closed form), checked to
+//! 1e-12 m too.
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-use sinew_contact::{pose_from_xyz_rpy, BodyShape, ContactParams, ContactPoint, ContactWorld, EnvObject, Shape};
+use sinew_contact::{pose_from_xyz_rpy, BodyShape, ContactParams, ContactPoint, ContactWorld, EnvObject, Shape, ROUNDING};
 
 fn env(name: &str, pose: Isometry3<f64>, shape: Shape) -> EnvObject {
     EnvObject { name: name.into(), pose, shape, params: ContactParams::default() }
@@ -61,25 +59,32 @@ fn box_edge_on_plane() {
         vec![env("floor", Isometry3::identity(), Shape::Plane)],
     )
     .unwrap();
-    // Rotated 45° about x: the edge at local (·, −hy, −hz) is lowest, at
-    // z = h − (hy + hz)/√2, y = (−hy + hz)/√2.
+    // The box is rounded by r = ROUNDING × hz; rotated 45° about x its lowest
+    // core edge, local (·, −(hy − r), −(hz − r)), is at
+    // z = h − (hy + hz − 2r)/√2. At depth 1e-4 m only that edge's points are
+    // in: the nearest points of the edges rising from it at 45° are half a
+    // cell (≥ 0.3 mm) along them, 0.2 mm higher.
     let s = std::f64::consts::FRAC_1_SQRT_2;
-    let h = 0.045;
+    let r = ROUNDING * hz;
+    let depth = 1e-4;
+    let h = r - depth + (hy + hz - 2.0 * r) * s;
     let pose = Isometry3::from_parts(
         Translation3::new(0.0, 0.0, h),
         UnitQuaternion::from_euler_angles(std::f64::consts::FRAC_PI_4, 0.0, 0.0),
     );
-    // The manifold: the edge's two corners, x = −hx then +hx (corner order).
     let c = detect1(&mut w, pose);
-    assert_eq!(c.len(), 2, "{c:?}");
-    let depth = (hy + hz) * s - h;
-    for (c, x) in c.iter().zip([-hx, hx]) {
+    for c in &c {
         assert!((c.depth - depth).abs() < 1e-12, "depth {} vs {depth}", c.depth);
         assert!(close(&c.normal, &Vector3::z(), 1e-12));
-        assert!((c.point.z - (h - (hy + hz) * s)).abs() < 1e-12);
-        assert!((c.point.y - (hz - hy) * s).abs() < 1e-12);
-        assert!((c.point.x - x).abs() <= 1e-12);
+        // The point: the core edge moved by r against the normal, on the rounded edge.
+        assert!((c.point.z + depth).abs() < 1e-12 && (c.point.y - (hz - hy) * s).abs() < 1e-12, "{c:?}");
+        assert!(c.point.x.abs() <= hx - r + 1e-12);
     }
+    // Two corners (weight 1) and the edge's chain, 1/(2r) per metre of the
+    // core edge 2 (hx − r): the whole weight is 2 + (hx − r)/r.
+    let weight: f64 = c.iter().map(|c| c.weight).sum();
+    assert!((weight - (2.0 + (hx - r) / r)).abs() < 1e-9, "weight {weight}");
+    assert!(c.iter().filter(|c| c.weight == 1.0).count() == 2);
 }
 
 #[test]
@@ -148,19 +153,25 @@ fn cylinder_axis_is_local_z() {
         vec![env("floor", Isometry3::identity(), Shape::Plane)],
     )
     .unwrap();
-    // Standing: bottom face at z − len/2.
+    // Rounded by rc = ROUNDING × min(r, len/2); the core rims have radius
+    // r − rc at z = ±(len/2 − rc). Standing 1 mm deep: the whole bottom rim,
+    // a chain of weight 2π (r − rc)/(2 rc).
+    let rc = ROUNDING * r;
     let c = detect1(&mut w, at(0.0, 0.0, 0.5 * len - 0.001));
-    assert_eq!(c.len(), 1);
-    assert!((c[0].depth - 0.001).abs() < 1e-12);
-    // Lying along x: depth r − h.
+    assert!(c.iter().all(|c| (c.depth - 0.001).abs() < 1e-12 && close(&c.normal, &Vector3::z(), 1e-12)));
+    let weight: f64 = c.iter().map(|c| c.weight).sum();
+    assert!((weight - std::f64::consts::PI * (r - rc) / rc).abs() < 1e-9, "weight {weight}");
+    // Lying along x, 3 mm deep: the rims' lowest points (angle 0, one per
+    // rim) are the deepest, at r − h.
     let lying = Isometry3::from_parts(
         Translation3::new(0.0, 0.0, r - 0.003),
         UnitQuaternion::from_euler_angles(0.0, std::f64::consts::FRAC_PI_2, 0.0),
     );
     let c = detect1(&mut w, lying);
-    assert_eq!(c.len(), 1);
-    assert!((c[0].depth - 0.003).abs() < 1e-12);
-    assert!(close(&c[0].normal, &Vector3::z(), 1e-12));
+    let deepest: Vec<_> = c.iter().filter(|c| (c.depth - 0.003).abs() < 1e-12).collect();
+    assert_eq!(deepest.len(), 2, "{c:?}");
+    assert!(deepest.iter().all(|c| close(&c.normal, &Vector3::z(), 1e-12)));
+    assert!(c.iter().all(|c| c.depth <= 0.003 + 1e-12));
 }
 
 /// Also a regression test: parry 0.31's half-space vs *triangle mesh* path

@@ -3,9 +3,11 @@
 //! `cargo test --release --test suite <module>::` runs one of them.
 
 mod detection;
+mod energy;
 mod friction;
 mod limits;
-mod manifold;
 mod normal_law;
+mod pairs;
+mod potential;
 mod restitution;
 mod spec;
