@@ -26,18 +26,16 @@
 //! 5. the `sinew` runner: `contacts.csv` and `summary.json` `contacts` hold
 //!    one episode for a single bounce with the peak force of the law at the
 //!    deepest sample;
-//! 6. flat contacts through the contact manifold: a box dropped tilted on a
-//!    plane or a table top rests level on its four corners at
-//!    `hz − (W/4k)^{1/n}`, a capsule (the arm's hand) laid along a plane on
-//!    its two ends at `r − (W/2k)^{1/n}`;
-//! 7. edge contacts through the manifold's fallback point: a swinging bar's
-//!    edge striking a table edge crosswise is held by the fallback alone
-//!    (checked against the closed-form crossing at every sample), conserves
-//!    energy when elastic (drift shrinking with rtol), never gains energy when
-//!    damped and rests at the hand-solved moment balance; a capsule and a box
-//!    edge rest across a ridge at `(m g/k)^{1/n} + ε` deep; a capsule with
-//!    one end on a table top and its side on the edge (end point + fallback)
-//!    leaks exactly the documented work `−∫ k δ_fⁿ dδ_v`.
+//! 6. flat contacts: a box dropped tilted on a plane or a table top rests
+//!    level on its bottom material points at `hz − (W/(W_p k))^{1/n}`, a
+//!    capsule (the arm's hand) laid along a plane on its ends and side at
+//!    `r − (W/(W_p k))^{1/n}`, `W_p` the closed-form weight of the points;
+//! 7. edge contacts, one potential per pair: a swinging bar's edge striking
+//!    a table edge crosswise conserves energy when elastic (drift shrinking
+//!    with rtol), never gains energy when damped and comes to rest; a capsule
+//!    and a box edge rest across a ridge at the height computed by hand from
+//!    the distance to the ridge; a capsule with one end on a table top and
+//!    its side on the edge conserves energy elastic and comes to rest damped.
 //!
 //! Run with `--nocapture` to see the measured numbers.
 
@@ -383,8 +381,10 @@ fn creep_root(p: &ContactParams, target: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
-/// The sphere block (one point) and a box block (four corners, each
-/// `F_n/4`: the box cannot rotate, so the corners sink equally). The closed
+/// The sphere block (one point) and a box block (its bottom material points:
+/// four core corners and four edge chains, total weight
+/// `W_p = 4 + 2 ((hx − r_b) + (hy − r_b))/r_b`, each point `w F_n/W_p`: the
+/// box cannot rotate, so its bottom sinks evenly). The closed
 /// forms are the same for both: the block translates, so every corner slips
 /// at the same speed v and has the same μ(v), and the total friction is
 /// `μ(v) Σ F_n = μ(v) F_n` however the normal load is shared — creep at the
@@ -393,7 +393,9 @@ fn creep_root(p: &ContactParams, target: f64) -> f64 {
 fn block_on_slope_creeps_below_friction_angle_and_slides_above() {
     let (m, r, m_c, k, n) = (1.0, 0.05, 1e-6, 1.0e6, 1.5);
     let p = material(k, n, 0.5, 1.0, 0.8, 0.6, 0.01);
-    for (label, box_half, corners) in [("sphere", None, 1usize), ("box", Some(Vector3::new(0.06, 0.04, 0.03)), 4)] {
+    let hb = Vector3::new(0.06, 0.04, 0.03);
+    let rb = sinew_contact::ROUNDING * hb.min();
+    for (label, box_half, w_p) in [("sphere", None, 1.0), ("box", Some(hb), 4.0 + 2.0 * ((hb.x - rb) + (hb.y - rb)) / rb)] {
     for &tan_theta in &[0.5, 1.0] {
         let theta: f64 = f64::atan(tan_theta);
         let model = slope_block(m, r, m_c, theta, box_half);
@@ -402,19 +404,20 @@ fn block_on_slope_creeps_below_friction_angle_and_slides_above() {
         // carrier (the carrier moves along the normal only); the downhill
         // weight is the block's alone. Shared equally by the contact points.
         let f_n = (m + m_c) * G * theta.cos();
-        let delta = (f_n / (corners as f64 * k)).powf(1.0 / n);
+        let delta = (f_n / (w_p * k)).powf(1.0 / n);
         let half_height = box_half.map_or(r, |h| h.z);
         let y0 = state(&[half_height - delta, 0.0], &[0.0, 0.0]);
         let t_end = if tan_theta < p.static_friction { 2.0 } else { 1.0 };
         let s = simulate(&model, std::slice::from_ref(&slope), &y0, &grid(t_end, 1e-3), 1e-9, 1e-12, 1e-3);
         let last = s.last().unwrap();
         let total_fn = |x: &Sample| x.contacts.iter().map(|c| c.normal_force).sum::<f64>();
-        assert_eq!(last.contacts.len(), corners, "{label}: contact points {:?}", last.contacts);
+        let weight: f64 = last.contacts.iter().map(|c| c.weight).sum();
+        assert!((weight - w_p).abs() < 1e-9, "{label}: weight in contact {weight} vs {w_p}");
         let normal = Vector3::new(theta.sin(), 0.0, theta.cos());
         for c in &last.contacts {
             assert!((c.normal - normal).norm() < 1e-12, "normal of the pitched plane {:?}", c.normal);
             // Each point carries its share (the box does not rotate): 1e-6 as below.
-            assert!((c.normal_force - f_n / corners as f64).abs() < 1e-6 * f_n, "{label}: point force {} vs {}", c.normal_force, f_n / corners as f64);
+            assert!((c.normal_force - c.weight * f_n / w_p).abs() < 1e-6 * f_n, "{label}: point force {} vs {}", c.normal_force, c.weight * f_n / w_p);
         }
         if tan_theta < p.static_friction {
             // Below the friction angle: the load sits on the rising branch,
@@ -754,15 +757,19 @@ fn pivot_body(name: &str, g_z: f64, com_x: f64, m: f64, i: [f64; 3], collision: 
     load(&format!("name: {name}\nurdf: {name}.urdf\ngravity: [0.0, 0.0, {g_z:?}]\njoint_limits: {{ enforce: false }}\n"), &urdf)
 }
 
-/// A box (m = 2 kg, half extents 0.1 × 0.05 × 0.02 m) on x, y, z sliders and
-/// roll (x), pitch (y) hinges, dropped from 1 cm with a tilt of 0.05 rad roll
-/// and −0.03 rad pitch, onto a plane and onto a box table top at the same
-/// height. With one contact point per pair it rocked from corner to corner;
-/// with the manifold it must come to rest level, each bottom corner carrying a
-/// quarter of the weight `W = (m + 2 m_c) g` (the z slider's and the roll
-/// hinge's carriers move vertically with it): centre at `hz − (W/4k)^{1/n}`.
+/// A box (2 kg, 0.2 × 0.1 × 0.04 m) dropped tilted (0.05, −0.03 rad) from
+/// 1 cm onto a plane or a table top, on x, y, z sliders and roll and pitch
+/// hinges. It must come to rest level, every material point of its bottom
+/// equally deep: the four core corners (weight 1) and the four bottom edges
+/// as chains of balls of the rounding radius `r_b = ROUNDING × hz`
+/// (`1/(2 r_b)` per metre of core edge), a total weight
+/// `W_p = 4 + 2 ((hx − r_b) + (hy − r_b))/r_b` = 60, so that the centre rests
+/// at `hz − (W/(W_p k))^{1/n}` with `W = (m + 2 m_c) g` (the z slider's and
+/// the roll hinge's carriers move vertically with it). The depth, 0.14 mm,
+/// is below half a cell of the vertical edges (0.31 mm), so no other point
+/// is in.
 #[test]
-fn box_dropped_on_a_plane_or_table_rests_level_on_four_corners() {
+fn box_dropped_on_a_plane_or_table_rests_level_on_its_bottom_points() {
     let (m, m_c, k, n) = (2.0, 0.01, 2.0e5, 1.5);
     let h = Vector3::new(0.1, 0.05, 0.02);
     let inertia = [m / 3.0 * (h.y * h.y + h.z * h.z), m / 3.0 * (h.x * h.x + h.z * h.z), m / 3.0 * (h.x * h.x + h.y * h.y)];
@@ -772,61 +779,63 @@ fn box_dropped_on_a_plane_or_table_rests_level_on_four_corners() {
     let p = material(k, n, 0.5, 1.0, 0.8, 0.6, 0.01);
     let table = EnvObject { name: "table".into(), pose: pose_from_xyz_rpy([0.0, 0.0, -0.1], [0.0; 3]), shape: Shape::Box { half_extents: Vector3::new(1.0, 1.0, 0.1) }, params: p };
     let w = (m + 2.0 * m_c) * G;
-    let delta = (w / (4.0 * k)).powf(1.0 / n);
+    let rb = sinew_contact::ROUNDING * h.min();
+    let w_p = 4.0 + 2.0 * ((h.x - rb) + (h.y - rb)) / rb;
+    let delta = (w / (w_p * k)).powf(1.0 / n);
     let z_rest = h.z - delta;
     for (label, object) in [("plane", plane("floor", [0.0; 3], [0.0; 3], p)), ("table top", table)] {
         let y0 = state(&[0.0, 0.0, h.z + 0.01, 0.05, -0.03], &[0.02, -0.01, 0.0, 0.0, 0.0]);
-        let s = simulate(&model, std::slice::from_ref(&object), &y0, &grid(10.0, 0.01), 1e-10, 1e-13, 1e-2);
+        let s = simulate(&model, std::slice::from_ref(&object), &y0, &grid(3.0, 0.01), 1e-10, 1e-13, 1e-2);
         let at = |t: f64| s.iter().find(|x| (x.t - t).abs() < 1e-9).expect("sample");
-        let s5 = at(5.0);
-        let late = || s.iter().filter(|x| x.t >= 5.0);
+        let s5 = at(2.0);
+        let late = || s.iter().filter(|x| x.t >= 2.0);
         let tilt = late().map(|x| x.y[3].abs().max(x.y[4].abs())).fold(0.0, f64::max);
         let sink = late().map(|x| (x.y[2] - s5.y[2]).abs()).fold(0.0, f64::max);
         let rock = late().map(|x| x.y[8].abs().max(x.y[9].abs())).fold(0.0, f64::max);
         let last = s.last().unwrap();
+        let total: f64 = last.contacts.iter().map(|c| c.normal_force).sum();
         println!(
-            "box on {label}: z(5 s) − z_rest = {:.3e} m (δ = {delta:.9e}); max tilt over [5, 10] s {tilt:.3e} rad, max tilt rate {rock:.3e} rad/s, \
-             max |z − z(5 s)| {sink:.3e} m; {} contact points at 10 s, forces {:?}",
+            "box on {label}: z(2 s) − z_rest = {:.3e} m (δ = {delta:.9e}, W_p = {w_p}); max tilt over [2, 3] s {tilt:.3e} rad, max tilt rate {rock:.3e} rad/s, \
+             max |z − z(2 s)| {sink:.3e} m; {} contact points at 3 s, Σ F_n {total:.9} N (W {w:.9} N)",
             s5.y[2] - z_rest,
             last.contacts.len(),
-            last.contacts.iter().map(|c| c.normal_force).collect::<Vec<_>>()
         );
-        // Rocking modes: per corner stiffness n k δ^{n−1} ≈ 8.7e3 N/m and
-        // damping 3/2 c W/4 ≈ 7 N s/m give roll and pitch decay rates
-        // 4 b ρ²/(2 I) ≈ 18 and 20 1/s (ρ = hy, hx), heave 4b/(2m) ≈ 7 1/s: by
-        // 5 s the drop's tilt (5e-2 rad) is below e^{−35}, so what is left is
-        // the integrator's error (atol 1e-13 on q, i.e. 1e-13 m over the
-        // 0.05 m lever: ~1e-12 rad). The equilibrium is exactly level (the
-        // four corners at equal depth, the COM over their centroid). Bound
-        // 1e-9 rad, far below the 1e-6 rad asked and ~1e4 below a single-point
-        // contact's smallest rocking (it cannot rest level at all).
+        // Rocking modes: the bottom's stiffness n k W_p δ^{n−1} ≈ 2e5 N/m
+        // spread over the face, damping 3/2 c W ≈ 28 N s/m: decay rates of
+        // tens per second, so by 2 s the drop's tilt (5e-2 rad) is gone and
+        // what is left is the integrator's error (atol 1e-13 on q, i.e.
+        // 1e-13 m over the 0.05 m lever: ~1e-12 rad). The equilibrium is
+        // exactly level (every bottom point equally deep, the COM over their
+        // centroid). Bound 1e-9 rad.
         assert!(tilt < 1e-9, "{label}: tilt {tilt:e} rad after settling");
         assert!(rock < 1e-9, "{label}: still rocking at {rock:e} rad/s");
         // Height: as the sphere's (same tolerances and reasons): 1e-11 m.
         assert!((s5.y[2] - z_rest).abs() < 1e-11, "{label}: rests at {} m, closed form {z_rest} m", s5.y[2]);
         assert!(sink < 1e-12, "{label}: sank {sink:e} m after settling");
-        assert_eq!(last.contacts.len(), 4, "{label}: {:?}", last.contacts);
+        let corners = last.contacts.iter().filter(|c| c.weight == 1.0).count();
+        assert_eq!(corners, 4, "{label}: {corners} corners in contact");
+        let weight: f64 = last.contacts.iter().map(|c| c.weight).sum();
+        assert!((weight - w_p).abs() < 1e-9, "{label}: weight in contact {weight} vs {w_p}");
         for c in &last.contacts {
             assert!((c.normal - Vector3::z()).norm() < 1e-12);
-            assert!((c.depth - delta).abs() < 1e-11, "{label}: corner depth {} vs {delta}", c.depth);
-            // F_n = W/4 to n × the relative depth error (≤ 1e-11/8.5e-4 ≈ 1.2e-8): 1e-7.
-            assert!((c.normal_force - 0.25 * w).abs() < 1e-7 * w, "{label}: corner force {} vs W/4 {}", c.normal_force, 0.25 * w);
+            assert!((c.depth - delta).abs() < 1e-11, "{label}: point depth {} vs {delta}", c.depth);
         }
-        let total: f64 = last.contacts.iter().map(|c| c.normal_force).sum();
-        assert!((total - w).abs() < 1e-7 * w, "{label}: Σ F_n {total} vs W {w}");
-        // Energy.contact sums the four points: 4 k δ^{n+1}/(n+1).
-        let ec: f64 = last.contacts.iter().map(|c| k * c.depth.powf(n + 1.0) / (n + 1.0)).sum();
-        assert!((last.energy.contact - ec).abs() < 1e-12 * ec && (ec - 4.0 * k * delta.powf(n + 1.0) / (n + 1.0)).abs() < 1e-7 * ec, "{label}: Energy.contact {}", last.energy.contact);
+        // F_n = W to n × the relative depth error (≤ 1e-11/1.4e-4 ≈ 7e-8): 1e-6.
+        assert!((total - w).abs() < 1e-6 * w, "{label}: Σ F_n {total} vs W {w}");
+        // Energy.contact sums the points: W_p k δ^{n+1}/(n+1).
+        let ec = w_p * k * delta.powf(n + 1.0) / (n + 1.0);
+        assert!((last.energy.contact - ec).abs() < 1e-6 * ec, "{label}: Energy.contact {} vs {ec}", last.energy.contact);
     }
 }
 
 /// The arm model's hand is a capsule (r 0.025 m, cylindrical length 0.13 m).
 /// Laid along a plane (axis along x, on x and z sliders and a pitch hinge),
 /// dropped from 5 mm with a 0.1 rad pitch, it comes to rest level on its two
-/// end points, each carrying half of `W = (m + m_c) g`: axis at
-/// `r − (W/2k)^{1/n}`.
+/// ends (weight 1 each) and its cylindrical part, a chain of balls of its
+/// radius (`1/(2r)` per metre): total weight `W_p = 2 + L/(2r)` = 4.6, axis
+/// at `r − (W/(W_p k))^{1/n}`, `W = (m + m_c) g`.
 #[test]
-fn capsule_laid_on_a_plane_rests_level_on_its_two_ends() {
+fn capsule_laid_on_a_plane_rests_level_on_its_ends_and_side() {
     let (m, m_c, k, n, r, len) = (0.42, 0.01, 2.0e5, 1.5, 0.025, 0.13);
     let iyy = m * (len * len / 12.0 + r * r / 4.0);
     let collision = format!(r#"<collision><origin xyz="0 0 0" rpy="0 {} 0"/><geometry><capsule radius="{r}" length="{len}"/></geometry></collision>"#, std::f64::consts::FRAC_PI_2);
@@ -834,42 +843,43 @@ fn capsule_laid_on_a_plane_rests_level_on_its_two_ends() {
     let model = carried_body("capsule3", &joints, m, [0.5 * m * r * r, iyy, iyy], m_c, &collision);
     let p = material(k, n, 0.5, 1.0, 0.8, 0.6, 0.01);
     let w = (m + m_c) * G;
-    let delta = (w / (2.0 * k)).powf(1.0 / n);
+    let w_p = 2.0 + len / (2.0 * r);
+    let delta = (w / (w_p * k)).powf(1.0 / n);
     let z_rest = r - delta;
     let y0 = state(&[0.0, r + 0.005, 0.1], &[0.01, 0.0, 0.0]);
-    let s = simulate(&model, &[plane("ground", [0.0; 3], [0.0; 3], p)], &y0, &grid(10.0, 0.01), 1e-10, 1e-13, 1e-2);
+    let s = simulate(&model, &[plane("ground", [0.0; 3], [0.0; 3], p)], &y0, &grid(3.0, 0.01), 1e-10, 1e-13, 1e-2);
     let at = |t: f64| s.iter().find(|x| (x.t - t).abs() < 1e-9).expect("sample");
-    let s5 = at(5.0);
-    let late = || s.iter().filter(|x| x.t >= 5.0);
+    let s5 = at(2.0);
+    let late = || s.iter().filter(|x| x.t >= 2.0);
     let tilt = late().map(|x| x.y[2].abs()).fold(0.0, f64::max);
     let sink = late().map(|x| (x.y[1] - s5.y[1]).abs()).fold(0.0, f64::max);
     let last = s.last().unwrap();
+    let total: f64 = last.contacts.iter().map(|c| c.normal_force).sum();
     println!(
-        "capsule: z(5 s) − z_rest = {:.3e} m (δ = {delta:.9e}); max tilt over [5, 10] s {tilt:.3e} rad; max |z − z(5 s)| {sink:.3e} m; forces {:?}",
+        "capsule: z(2 s) − z_rest = {:.3e} m (δ = {delta:.9e}); max tilt over [2, 3] s {tilt:.3e} rad; max |z − z(2 s)| {sink:.3e} m; {} points, Σ F_n {total:.9} N",
         s5.y[1] - z_rest,
-        last.contacts.iter().map(|c| c.normal_force).collect::<Vec<_>>()
+        last.contacts.len()
     );
-    // Pitch mode: 2 ends, stiffness n k δ^{n−1} ≈ 2.9e3 N/m, damping
-    // 3/2 c W/2 ≈ 3 N s/m at ρ = 0.065 m: decay 2 b ρ²/(2 I_yy) ≈ 20 1/s,
-    // heave 2b/(2m) ≈ 7 1/s; by 5 s the residual is the integrator's
-    // (~1e-13 m / 0.065 m). Bound 1e-9 rad (as the box).
+    // Pitch and heave modes decay at tens per second (as the box): by 2 s the
+    // residual is the integrator's (~1e-13 m / 0.065 m). Bound 1e-9 rad.
     assert!(tilt < 1e-9, "tilt {tilt:e} rad after settling");
     assert!((s5.y[1] - z_rest).abs() < 1e-11, "rests at {} m, closed form {z_rest} m", s5.y[1]);
     assert!(sink < 1e-12, "sank {sink:e} m");
-    assert_eq!(last.contacts.len(), 2);
+    let weight: f64 = last.contacts.iter().map(|c| c.weight).sum();
+    assert!((weight - w_p).abs() < 1e-9, "weight in contact {weight} vs {w_p}");
     for c in &last.contacts {
-        assert!((c.depth - delta).abs() < 1e-11, "end depth {} vs {delta}", c.depth);
-        assert!((c.normal_force - 0.5 * w).abs() < 1e-7 * w, "end force {} vs W/2 {}", c.normal_force, 0.5 * w);
-        // The points are the ends' lowest surface points, ±len/2 along x from the centre.
-        assert!(((c.point.x - last.y[0]).abs() - 0.5 * len).abs() < 1e-9 && (c.point.z - (last.y[1] - r)).abs() < 1e-9, "point {:?}", c.point);
+        assert!((c.depth - delta).abs() < 1e-11, "point depth {} vs {delta}", c.depth);
+        // Every point is on the capsule's lowest line, within ±len/2 of the centre.
+        assert!((c.point.x - last.y[0]).abs() < 0.5 * len + 1e-9 && (c.point.z - (last.y[1] - r)).abs() < 1e-9, "point {:?}", c.point);
     }
+    assert!((total - w).abs() < 1e-6 * w, "Σ F_n {total} vs W {w}");
 }
 
-// ---------------------------------------------------------------- 7. edge contacts: the fallback point carries the load
+// ---------------------------------------------------------------- 7. edge contacts: one potential per pair
 
 /// Half side of the bar's square section [m] and its length [m]: a box of
 /// sides `BAR_L × 2 BAR_H × 2 BAR_H`, rolled 45° about its long axis, so its
-/// lowest edge runs along the bar `√2 BAR_H` below the axis.
+/// lowest edge runs along the bar.
 const BAR_L: f64 = 0.4;
 const BAR_H: f64 = 0.015;
 
@@ -904,72 +914,32 @@ fn bar_table(e: (f64, f64), params: ContactParams) -> EnvObject {
     }
 }
 
-/// Closed-form crossing of the bar's lowest edge (local `z = −d`,
-/// `d = √2 h`, in the pitched frame) with the table edge `e` at pitch `q`:
-/// `(s, δ)`, `s` the distance along the bar of the crossing and `δ` the
-/// table edge's depth into the bar, from the edge's coordinates in the bar
-/// frame `R_y(−q) e`. Both edges are straight lines, crossing at right angles
-/// seen along the normal, so this is the exact minimum translation distance
-/// while no other feature is nearer.
-fn bar_crossing(q: f64, e: (f64, f64)) -> (f64, f64) {
-    let (s, z) = pitch(-q, e.0, e.1);
-    (s, z + std::f64::consts::SQRT_2 * BAR_H)
-}
-
-/// The 8 corners of the bar's collision box, world frame, at pitch `q`.
-fn bar_corners(q: f64) -> Vec<Vector3<f64>> {
-    let roll = nalgebra::UnitQuaternion::from_euler_angles(std::f64::consts::FRAC_PI_4, 0.0, 0.0);
-    (0..8)
-        .map(|k| {
-            let s = |bit: usize| if k & (1 << bit) != 0 { 1.0 } else { -1.0 };
-            let c = Vector3::new(0.5 * BAR_L, 0.0, 0.0) + roll * Vector3::new(s(0) * 0.5 * BAR_L, s(1) * BAR_H, s(2) * BAR_H);
-            let (x, z) = pitch(q, c.x, c.z);
-            Vector3::new(x, c.y, z)
-        })
-        .collect()
-}
-
-/// Checks that a sample's manifold is the fallback point alone and that it
-/// is the closed-form edge crossing: no corner of the bar inside the table,
-/// one point, depth `δ − ε` (the fallback's tolerance; a vertex point has
-/// none), normal the bar's local +z `(sin q, 0, cos q)`, point on the bar's
-/// lowest edge at `s`. Returns the depth.
-fn assert_bar_fallback(x: &Sample, e: (f64, f64)) -> f64 {
-    let q = x.y[0];
-    let inside = |v: &Vector3<f64>| v.x < e.0 && v.x > e.0 - 1.0 && v.z < e.1 && v.z > e.1 - 0.2 && v.y.abs() < 0.5;
-    let corners_in = bar_corners(q).iter().filter(|v| inside(v)).count();
-    assert_eq!(corners_in, 0, "t {}: a corner of the bar is inside the table", x.t);
-    assert_eq!(x.contacts.len(), 1, "t {}: manifold {:?}", x.t, x.contacts);
-    let c = &x.contacts[0];
-    let eps = sinew_contact::FALLBACK_TOLERANCE * 0.5 * BAR_L;
-    let (s, delta) = bar_crossing(q, e);
-    // Parry's GJK/EPA on two boxes converges to round-off here (the CSO is a
-    // polytope); 1e-12 m is round-off at the 0.1 m scale.
-    assert!((c.depth - (delta - eps)).abs() < 1e-12, "t {}: depth {:.15e} vs closed form δ − ε = {:.15e}", x.t, c.depth, delta - eps);
-    assert!((c.normal - Vector3::new(q.sin(), 0.0, q.cos())).norm() < 1e-9, "t {}: normal {:?}", x.t, c.normal);
-    let (px, pz) = pitch(q, s, -std::f64::consts::SQRT_2 * BAR_H);
-    assert!((c.point - Vector3::new(px, 0.0, pz)).norm() < 1e-9, "t {}: point {:?}, edge crossing ({px}, 0, {pz})", x.t, c.point);
-    c.depth
+/// Largest rise of a sequence over any earlier value.
+fn largest_rise(v: &[f64]) -> f64 {
+    let mut running_min = f64::INFINITY;
+    let mut rise = f64::NEG_INFINITY;
+    for x in v {
+        rise = rise.max(x - running_min);
+        running_min = running_min.min(*x);
+    }
+    rise
 }
 
 /// The swinging bar's lowest edge strikes the table's edge crosswise at
-/// `s = 0.3 m` (three quarters along the bar) when `q = 0.3 rad`: both ends'
-/// corners are outside the table (the tip beyond its side face, the pivot end
-/// above its top), so the bar is held by the fallback point alone — which
-/// this checks at every sample in contact against the closed-form crossing.
+/// `s = 0.3 m` (three quarters along the bar) when `q = 0.3 rad`, both
+/// ends' corners clear of the table: edge on edge, carried by the chain of
+/// the bar's rounded edge.
 ///
-/// Elastic (c = 0, μ = 0): the edge-edge depth is a smooth function of q and
-/// the fallback's point lies on the line of action of its gradient (the
-/// common normal of the two edges), so the fallback force is the gradient of
-/// `k δ_f^{n+1}/(n+1)` (`δ_f = δ − ε`, a constant shift) and total energy
-/// (kinetic + gravity + `Energy.contact`) must be conserved through the
-/// four impacts of 1 s. Dissipative (restitution 0.5, friction): energy must
-/// never increase, and the bar comes to rest on the table edge at the pitch where
-/// the contact moment `k (δ(q) − ε)ⁿ s(q)` balances the weight's
-/// `m g (L/2) cos q` — solved here by bisection from the closed-form
-/// crossing, independent of the detection code.
+/// Elastic (c = 0, μ = 0): the force is the gradient of `Energy.contact`
+/// (`sinew-contact`'s finite-difference test), so total energy (kinetic +
+/// gravity + `Energy.contact`) must be conserved through the impacts of 1 s
+/// to the integrator's error: below 1e-7 of the kinetic scale at rtol 1e-10,
+/// and clearly more at rtol 1e-8 (a force that were not a gradient would
+/// leave an rtol-independent residual). Dissipative (restitution 0.5,
+/// friction): energy never rises beyond the integrator's error and the bar
+/// comes to rest on the edge.
 #[test]
-fn bar_edge_across_table_edge_is_carried_by_the_fallback_point() {
+fn bar_edge_across_table_edge_conserves_energy_and_comes_to_rest() {
     let m = 1.0;
     let model = swinging_bar(m);
     let (s_c, q_c) = (0.3, 0.3);
@@ -982,118 +952,61 @@ fn bar_edge_across_table_edge_is_carried_by_the_fallback_point() {
     // Elastic.
     let (s, stats) = simulate_with_stats(&model, &[bar_table(e, elastic)], &y0, &grid(1.0, 1e-4), 1e-10, 1e-13, 1e-3);
     assert!(s.iter().all(|x| x.y.iter().all(|v| v.is_finite()) && x.energy.total().is_finite()), "NaN in the elastic run");
-    let in_contact: Vec<&Sample> = s.iter().filter(|x| !x.contacts.is_empty()).collect();
-    let depth_max = in_contact.iter().map(|x| assert_bar_fallback(x, e)).fold(0.0, f64::max);
     let episodes = s.windows(2).filter(|w| w[0].contacts.is_empty() && !w[1].contacts.is_empty()).count();
     let energies: Vec<f64> = s.iter().map(|x| x.energy.total()).collect();
     let scale = s.iter().map(|x| x.energy.kinetic).fold(0.0, f64::max);
     let ec_max = s.iter().map(|x| x.energy.contact).fold(0.0, f64::max);
     let drift = energies.iter().map(|v| (v - energies[0]).abs()).fold(0.0, f64::max);
-    let gain = energies.iter().map(|v| v - energies[0]).fold(f64::NEG_INFINITY, f64::max);
-    let f_max = in_contact.iter().map(|x| x.contacts[0].normal_force).fold(0.0, f64::max);
+    let f_max = s.iter().map(|x| x.contacts.iter().map(|c| c.normal_force).sum::<f64>()).fold(0.0, f64::max);
+    // No corner of the bar's core (weight 1) ever touches: edge on edge only.
+    assert!(s.iter().all(|x| x.contacts.iter().all(|c| c.weight < 1.0)), "a corner touched");
     println!(
-        "bar, elastic: {episodes} impacts, {} samples in contact (all the fallback point alone), max depth {depth_max:.4e} m, peak F_n {f_max:.2} N; \
-         max kinetic {scale:.6} J, max contact energy {ec_max:.6} J; |ΔE_total| max {drift:.3e} J ({:.2e} relative), max gain {gain:.3e} J; \
-         {} steps, {} rejected",
-        in_contact.len(),
+        "bar, elastic: {episodes} impacts, peak F_n {f_max:.2} N; max kinetic {scale:.6} J, max contact energy {ec_max:.6} J; \
+         |ΔE_total| max {drift:.3e} J ({:.2e} relative); {} steps, {} rejected",
         drift / scale,
         stats.accepted_steps,
         stats.rejected_steps
     );
-    assert!(episodes >= 2, "expected repeated impacts in 1 s (four), saw {episodes}");
-    // The fallback stores a real share of the energy at the deepest point.
+    assert!(episodes >= 2, "expected repeated impacts in 1 s, saw {episodes}");
+    // The contact stores a real share of the energy at the deepest point.
     assert!(ec_max > 0.5 * scale, "contact energy {ec_max} J of {scale} J");
-    // Conservative: the drift is the integrator's. At rtol 1e-10 BDF gains
-    // ~7e-9 J per impact (its error over the ~10 ms contact, whose stiff
-    // phase it resolves with ~100 steps); bound 1e-7 of the kinetic scale,
-    // as section 4. A fallback force that were not the gradient of its stored
-    // energy (a point off the line of action, a normal off the edges' common
-    // normal, a depth inconsistent with Energy.contact) would leave an
-    // rtol-independent residual of O(δ/L) ≈ 1e-2 of the contact energy, so
-    // the same run at rtol 1e-11 must drift clearly less (measured 8.5×
-    // less; bound 3×).
+    // Conservative: the drift is the integrator's (bound 1e-7 of the kinetic
+    // scale, as section 4), and at rtol 1e-8 clearly more (bound 5× for
+    // 100× the rtol; each of the chain's points entering at δ = 0, where
+    // `δ^{1.5}` is not smooth, keeps BDF's error from scaling with rtol).
     assert!(drift < 1e-7 * scale, "energy drift {drift:e} J of {scale} J");
-    let s_fine = simulate(&model, &[bar_table(e, elastic)], &y0, &grid(1.0, 1e-4), 1e-11, 1e-14, 1e-3);
-    let e_fine: Vec<f64> = s_fine.iter().map(|x| x.energy.total()).collect();
-    let drift_fine = e_fine.iter().map(|v| (v - e_fine[0]).abs()).fold(0.0, f64::max);
-    println!("bar, elastic at rtol 1e-11: |ΔE_total| max {drift_fine:.3e} J ({:.1}× less than at 1e-10)", drift / drift_fine);
-    assert!(drift_fine < drift / 3.0, "energy drift {drift_fine:e} J at rtol 1e-11 vs {drift:e} J at 1e-10: not the integrator's");
+    let s_coarse = simulate(&model, &[bar_table(e, elastic)], &y0, &grid(1.0, 1e-4), 1e-8, 1e-11, 1e-3);
+    let e_coarse: Vec<f64> = s_coarse.iter().map(|x| x.energy.total()).collect();
+    let drift_coarse = e_coarse.iter().map(|v| (v - e_coarse[0]).abs()).fold(0.0, f64::max);
+    println!("bar, elastic at rtol 1e-8: |ΔE_total| max {drift_coarse:.3e} J ({:.1}× more than at 1e-10)", drift_coarse / drift);
+    assert!(drift < drift_coarse / 5.0, "energy drift {drift:e} J at rtol 1e-10 vs {drift_coarse:e} J at 1e-8: not the integrator's");
 
     // Dissipative: restitution 0.5 at 1 m/s, friction on.
     let p = material(k, 1.5, 0.5, 1.0, 0.8, 0.6, 0.01);
-    let (s, stats) = simulate_with_stats(&model, &[bar_table(e, p)], &y0, &grid(4.0, 1e-3), 1e-10, 1e-13, 1e-3);
+    let (s, stats) = simulate_with_stats(&model, &[bar_table(e, p)], &y0, &grid(3.0, 1e-3), 1e-10, 1e-13, 1e-3);
     assert!(s.iter().all(|x| x.y.iter().all(|v| v.is_finite()) && x.energy.total().is_finite()), "NaN in the dissipative run");
-    for x in s.iter().filter(|x| !x.contacts.is_empty()) {
-        assert_bar_fallback(x, e);
-    }
     let energies: Vec<f64> = s.iter().map(|x| x.energy.total()).collect();
-    // Largest rise over any earlier sample.
-    let mut running_min = f64::INFINITY;
-    let mut rise = f64::NEG_INFINITY;
-    for v in &energies {
-        rise = rise.max(v - running_min);
-        running_min = running_min.min(*v);
-    }
+    let rise = largest_rise(&energies);
     let scale = s.iter().map(|x| x.energy.kinetic).fold(0.0, f64::max);
     let lost = energies[0] - energies.last().unwrap();
-    // Rest pitch: k (δ(q) − ε)ⁿ s(q) = m g (L/2) cos q, bisection on
-    // [q_c, q_c + 0.05] (the moment rises from 0 at first contact).
-    let eps = sinew_contact::FALLBACK_TOLERANCE * 0.5 * BAR_L;
-    let moment = |q: f64| {
-        let (s, d) = bar_crossing(q, e);
-        k * (d - eps).max(0.0).powf(1.5) * s - m * G * 0.5 * BAR_L * q.cos()
-    };
-    let (mut lo, mut hi) = (q_c, q_c + 0.05);
-    assert!(moment(lo) < 0.0 && moment(hi) > 0.0);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if moment(mid) < 0.0 { lo = mid } else { hi = mid }
-    }
-    let q_rest = 0.5 * (lo + hi);
-    // The same balance without ε, to show the test resolves the fallback's
-    // depth offset: the rest pitch differs by ≈ ε/s.
-    let (mut lo0, mut hi0) = (q_c, q_c + 0.05);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo0 + hi0);
-        let (s, d) = bar_crossing(mid, e);
-        if k * d.powf(1.5) * s < m * G * 0.5 * BAR_L * mid.cos() { lo0 = mid } else { hi0 = mid }
-    }
-    let q_rest_no_eps = 0.5 * (lo0 + hi0);
-    let (s_rest, d_rest) = bar_crossing(q_rest, e);
-    let late = || s.iter().filter(|x| x.t >= 3.0);
-    let q_err = late().map(|x| (x.y[0] - q_rest).abs()).fold(0.0, f64::max);
-    let last = s.last().unwrap();
-    let f_rest = m * G * 0.5 * BAR_L * q_rest.cos() / s_rest;
+    let late = || s.iter().filter(|x| x.t >= 2.0);
+    let rate = late().map(|x| x.y[1].abs()).fold(0.0, f64::max);
+    let q_span = late().map(|x| x.y[0]).fold(f64::NEG_INFINITY, f64::max) - late().map(|x| x.y[0]).fold(f64::INFINITY, f64::min);
     println!(
-        "bar, dissipative: energy lost {lost:.6} J of {scale:.6} J, largest rise over an earlier sample {rise:.3e} J; rest pitch {q_rest:.12} rad \
-         (depth δ − ε = {:.6e} m, crossing at s = {s_rest:.6} m, F_n {f_rest:.6} N); max |q − q_rest| over [3, 4] s {q_err:.3e} rad; F_n(4 s) {:.9} N; \
-         {} steps, {} rejected; without ε the rest pitch would be {:.3e} rad smaller",
-        d_rest - eps,
-        last.contacts[0].normal_force,
-        stats.accepted_steps,
-        stats.rejected_steps,
-        q_rest - q_rest_no_eps
+        "bar, dissipative: energy lost {lost:.6} J of {scale:.6} J, largest rise {rise:.3e} J; over [2, 3] s max |q̇| {rate:.3e} rad/s, q span {q_span:.3e} rad; {} steps, {} rejected",
+        stats.accepted_steps, stats.rejected_steps
     );
-    // Hunt–Crossley damping (−3/2 c k δⁿ δ̇² ≤ 0) and friction only remove
-    // energy, and the fallback force is conservative here (above): no
-    // increase beyond the integrator's error, 1e-9 of the energy scale (10×
-    // the rtol, as the elastic drift measured shows the error level).
+    // Hunt–Crossley damping and friction only remove energy: no rise beyond
+    // the integrator's error, 1e-9 of the energy scale (10× the rtol).
     assert!(rise < 1e-9 * scale, "energy rose by {rise:e} J");
     assert!(lost > 0.5 * scale, "the bar should have lost most of its energy, lost {lost} J of {scale}");
-    // Settled: decay rate of the rocking mode ≈ 1.5 c F_n s²/(2 I) + friction
-    // ≈ 8 1/s, so by 3 s the bounce (1e-2 rad) is below e^{−24}: what is left
-    // is the integrator's error (atol 1e-13 rad). Bound 1e-10 rad.
-    assert!(q_err < 1e-10, "rest pitch off by {q_err:e} rad (closed form {q_rest})");
-    assert!(q_rest - q_rest_no_eps > 1e3 * 1e-10, "the ε offset must be resolved by the bound above");
-    // At rest friction is zero (no slip) and the normal force carries the
-    // weight's moment: F_n error = n × the depth error over δ ≤ 1.5 × (0.3 m ×
-    // 1e-10 rad)/3.4e-4 m ≈ 1.3e-7 relative; bound 1e-6.
-    assert!((last.contacts[0].normal_force - f_rest).abs() < 1e-6 * f_rest, "F_n {} vs {f_rest}", last.contacts[0].normal_force);
+    // At rest: the rocking mode decays at ≈ 8 1/s, so by 2 s the bounce
+    // (1e-2 rad) is below e^{−16}; bounds 1e-8 rad/s and 1e-9 rad.
+    assert!(rate < 1e-8 && q_span < 1e-9, "still moving: |q̇| {rate:e} rad/s, q span {q_span:e} rad");
 }
 
-
 /// A ridge: a box (half extents 0.1, 0.3, 0.1) pitched 45° about y, so its
-/// top is an edge along y, the line `x = 0, z = 0`.
+/// top is an edge along y, the line `x = 0, z = 0`, between faces at 45°.
 fn ridge(params: ContactParams) -> EnvObject {
     EnvObject {
         name: "ridge".into(),
@@ -1103,19 +1016,39 @@ fn ridge(params: ContactParams) -> EnvObject {
     }
 }
 
+/// Vertical force `Σ w k δⁿ n̂_z` of a chain of balls of radius `rho` along
+/// x over `[−c, c]` (`cells` midpoints, weight `cell/(2 rho)` each) whose
+/// line is at height `z` over the ridge: the distance of a point `(x, z)` to
+/// the ridge is `√(x² + z²)` (normal along it) where it projects onto the
+/// edge (`|x| ≤ z`), else `(|x| + z)/√2` to a face (normal 45° up).
+fn ridge_chain_force(z: f64, c: f64, cells: usize, rho: f64, k: f64, n: f64) -> f64 {
+    let cell = 2.0 * c / cells as f64;
+    (0..cells)
+        .map(|j| {
+            let x = -c + (j as f64 + 0.5) * cell;
+            let (d, nz) = if x.abs() <= z { let d = x.hypot(z); (d, z / d) } else { ((x.abs() + z) / std::f64::consts::SQRT_2, std::f64::consts::FRAC_1_SQRT_2) };
+            let delta = rho - d;
+            if delta > 0.0 { cell / (2.0 * rho) * k * delta.powf(n) * nz } else { 0.0 }
+        })
+        .sum()
+}
+
 /// Static edge contacts by hand: on a vertical slider (held from rotating),
 /// a capsule lying along x across the ridge (its side on the edge) and the
 /// rolled box (its lowest edge along x, crossing the ridge's edge at right
 /// angles), each centred over the ridge. Both ends of the capsule and all
-/// corners of the box are clear of the ridge's 45° faces, so the fallback
-/// point carries the whole weight: it is vertical by symmetry, and the body
-/// rests where `k (δ − ε)ⁿ = m g`, i.e. its lowest surface point at
-/// `−δ = −((m g/k)^{1/n} + ε)` (`ε` = `FALLBACK_TOLERANCE` × the shape's size).
+/// corners of the box are clear of the ridge, so the chain of the capsule's
+/// axis (radius r) or of the box's rounded lowest edge (radius
+/// `r_b = ROUNDING × h`, core half length `hx − r_b`) carries the whole
+/// weight. The rest height solves `ridge_chain_force(z) = m g` (bisection,
+/// from the closed-form distance to the ridge and the documented point
+/// layout: `⌈2c/(SAMPLE_SPACING ρ)⌉` cells).
 #[test]
-fn capsule_and_box_edge_rest_on_a_ridge_at_the_hand_computed_depth() {
+fn capsule_and_box_edge_rest_on_a_ridge_at_the_hand_computed_height() {
     let (m, k, n) = (0.42, 2.0e5, 1.5);
     let (r, len) = (0.025, 0.13);
     let h = Vector3::new(0.1, 0.03, 0.03);
+    let rb = sinew_contact::ROUNDING * h.min();
     let iyy = m * (len * len / 12.0 + r * r / 4.0);
     let capsule = format!(r#"<collision><origin xyz="0 0 0" rpy="0 {} 0"/><geometry><capsule radius="{r}" length="{len}"/></geometry></collision>"#, std::f64::consts::FRAC_PI_2);
     let bar = format!(
@@ -1127,78 +1060,58 @@ fn capsule_and_box_edge_rest_on_a_ridge_at_the_hand_computed_depth() {
     );
     let p = material(k, n, 0.5, 1.0, 0.8, 0.6, 0.01);
     let w = m * G;
-    let delta = (w / k).powf(1.0 / n);
-    // (label, collision, height of the lowest surface point above the body origin, ε)
+    let cells = |c: f64, rho: f64| (2.0 * c / (sinew_contact::SAMPLE_SPACING * rho)).ceil() as usize;
+    // (label, collision, chain half length, chain radius, height of the chain's line below the body origin)
     let cases = [
-        ("capsule across the ridge", capsule, r, sinew_contact::FALLBACK_TOLERANCE * (0.5 * len + r)),
-        ("box edge across the ridge", bar, std::f64::consts::SQRT_2 * h.z, sinew_contact::FALLBACK_TOLERANCE * h.amax()),
+        ("capsule across the ridge", capsule, 0.5 * len, r, 0.0),
+        ("box edge across the ridge", bar, h.x - rb, rb, std::f64::consts::SQRT_2 * (h.z - rb)),
     ];
-    for (label, collision, below, eps) in cases {
+    for (label, collision, c, rho, below) in cases {
         let model = carried_body("on_ridge", &[("prismatic", "0 0 1")], m, [0.5 * m * r * r, iyy, iyy], 0.0, &collision);
-        let z_rest = below - delta - eps;
-        let y0 = state(&[below + 2e-3], &[0.0]);
+        let nc = cells(c, rho);
+        let (mut lo, mut hi) = (0.0, rho);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if ridge_chain_force(mid, c, nc, rho, k, n) > w { lo = mid } else { hi = mid }
+        }
+        let z_rest = 0.5 * (lo + hi) + below;
+        let y0 = state(&[below + rho + 2e-3], &[0.0]);
         let (s, stats) = simulate_with_stats(&model, &[ridge(p)], &y0, &grid(4.0, 1e-3), 1e-10, 1e-13, 1e-3);
         let late = || s.iter().filter(|x| x.t >= 3.0);
         let z_err = late().map(|x| (x.y[0] - z_rest).abs()).fold(0.0, f64::max);
         let last = s.last().unwrap();
         let energies: Vec<f64> = s.iter().map(|x| x.energy.total()).collect();
-        let mut running_min = f64::INFINITY;
-        let mut rise = f64::NEG_INFINITY;
-        for v in &energies {
-            rise = rise.max(v - running_min);
-            running_min = running_min.min(*v);
-        }
+        let rise = largest_rise(&energies);
+        let f: f64 = last.contacts.iter().map(|c| c.force.z).sum();
         println!(
-            "{label}: rests at z − z_rest = {z_err:.3e} m over [3, 4] s (δ = {delta:.9e} m, ε = {eps:.2e} m); F_n {:.12} N (m g {w:.12}); \
-             depth {:.12e} m; largest energy rise {rise:.3e} J; {} steps",
-            last.contacts.iter().map(|c| c.normal_force).sum::<f64>(),
-            last.contacts.first().map_or(f64::NAN, |c| c.depth),
+            "{label}: rests at z − z_rest = {z_err:.3e} m over [3, 4] s (z_rest {z_rest:.12} m, {} points in contact); Σ F_z {f:.12} N (m g {w:.12}); \
+             largest energy rise {rise:.3e} J; {} steps",
+            last.contacts.len(),
             stats.accepted_steps
         );
-        // The fallback alone: one point, vertical, below the body's centre.
-        assert!(s.iter().filter(|x| !x.contacts.is_empty()).all(|x| x.contacts.len() == 1), "{label}: more than one contact point");
-        let c = &last.contacts[0];
-        assert!((c.normal - Vector3::z()).norm() < 1e-9, "{label}: normal {:?}", c.normal);
-        assert!((c.point - Vector3::new(0.0, 0.0, last.y[0] - below)).norm() < 1e-9, "{label}: point {:?}", c.point);
-        // Its depth is the closed-form δ_p = below − z less ε (GJK/EPA converges to round-off here).
-        assert!((c.depth - (below - last.y[0] - eps)).abs() < 1e-12, "{label}: depth {} vs closed form {}", c.depth, below - last.y[0] - eps);
-        // Settled (heave decay (3/4) c g ≈ 7 1/s: e^{−21} of a mm by 3 s) to the
-        // integrator's error; 1e-11 m as the sphere's rest height in section 1.
-        // ε (≈ 1e-7 m) is 1e4 times that, so the check sees the fallback's offset.
-        assert!(z_err < 1e-11, "{label}: rest height off by {z_err:e} m (closed form {z_rest})");
-        assert!((c.normal_force - w).abs() < 1e-7 * w, "{label}: F_n {} vs m g {w}", c.normal_force);
-        // Damped and conservative otherwise: energy never rises beyond the
-        // integrator's error (1e-9 of the drop energy m g 2 mm ≈ 8e-3 J).
+        // Settled (heave decay ≈ (3/4) c g ≈ 7 1/s: e^{−21} of a mm by 3 s)
+        // to the integrator's error; 1e-11 m as the sphere's rest height in
+        // section 1.
+        assert!(z_err < 1e-11, "{label}: rest height off by {z_err:e} m (hand-computed {z_rest})");
+        assert!(last.contacts.iter().all(|c| c.weight < 1.0), "{label}: an end or a corner touched");
+        assert!((f - w).abs() < 1e-7 * w, "{label}: Σ F_z {f} vs m g {w}");
+        // Damped: energy never rises beyond the integrator's error.
         assert!(rise < 1e-11, "{label}: energy rose by {rise:e} J");
     }
 }
 
 /// A capsule lying across the table's edge, its centre of mass over the top
-/// (a see-saw on a vertical slider and a pitch hinge, elastic, frictionless):
-/// it rests on its end over the table (a vertex point) and on the edge (the
-/// fallback point), together — the *mixed* case. There the fallback's depth
-/// `δ_f = δ_p − δ_v − ε` depends on the end's depth δ_v, but its force acts
-/// at the edge only, so it is not the gradient of `Energy.contact`: along any
-/// motion `d(E_total)/dt = −k δ_fⁿ dδ_v/dt` exactly (the term of
-/// `∇ k δ_f^{n+1}/(n+1)` that no force applies). This checks that balance —
-/// that the documented term is the only leak — and measures the energy it
-/// injects; with dissipation on, what is left after it, `D(t) = W(t) −
-/// (E(t) − E(0))`, must never decrease.
-///
-/// Measured (`--nocapture`): elastic, the leak moves Σ|dW| ≈ 0.33 J in and
-/// out over 2 s, 40× the 8.4e-3 J drop energy, and total energy rises by up
-/// to 3.0e-2 J; `E − E0 − W` stays below 5.3e-6 J. With restitution 0.5 and
-/// friction, energy still rises by up to 6.7e-3 J (0.8× the drop energy)
-/// and the capsule does not come to rest: from 0.5 s on it keeps rocking on
-/// the edge (kinetic energy up to 1.35e-3 J, |φ̇| up to 0.72 rad/s), the
-/// injection balancing the damping. That is the fallback's known
-/// limitation (`docs/contact.md`, "Energy"), not asserted here: a
-/// conservative fix would remove it and this test's `w_var` premise.
-/// Without friction the damped capsule settles on both points.
+/// (a see-saw on a vertical slider and a pitch hinge): it rests with its −x
+/// end on the top and its side on the edge, the case where the old vertex
+/// points plus one deepest point were not conservative (they gained up to
+/// 3.6× the drop energy elastic, and with friction kept rocking at up to
+/// 1.35e-3 J of kinetic energy). Elastic and frictionless, total energy must
+/// be conserved to the integrator's error, less at a tighter rtol; with
+/// restitution 0.5, with and without friction, it must never rise and the
+/// capsule must come to rest.
 #[test]
-fn capsule_end_on_top_and_side_on_edge_leaks_only_the_documented_work() {
+fn capsule_end_on_top_and_side_on_edge_conserves_energy_and_comes_to_rest() {
     let (m, m_c, k, n, r, len) = (0.42, 0.01, 2.0e5, 1.5, 0.025, 0.2);
-    let a = 0.5 * len;
     let iyy = m * (len * len / 12.0 + r * r / 4.0);
     let collision = format!(r#"<collision><origin xyz="0 0 0" rpy="0 {} 0"/><geometry><capsule radius="{r}" length="{len}"/></geometry></collision>"#, std::f64::consts::FRAC_PI_2);
     let model = carried_body("seesaw", &[("prismatic", "0 0 1"), ("revolute", "0 1 0")], m, [0.5 * m * r * r, iyy, iyy], m_c, &collision);
@@ -1210,64 +1123,34 @@ fn capsule_end_on_top_and_side_on_edge_leaks_only_the_documented_work() {
         params,
     };
     let elastic = ContactParams { stiffness: k, exponent: n, dissipation: 0.0, static_friction: 0.0, dynamic_friction: 0.0, transition_velocity: 0.01 };
-    let damped = material(k, n, 0.5, 1.0, 0.8, 0.6, 0.01);
     // Dropped level from 2 mm: E_drop = (m + m_c) g 2 mm.
     let e_drop = (m + m_c) * G * 2e-3;
     let y0 = state(&[r + 2e-3, 0.0], &[0.0, 0.0]);
-    let damped_frictionless = material(k, n, 0.5, 1.0, 0.0, 0.0, 0.01);
-    for (label, params, t_end) in [("elastic", elastic, 2.0), ("restitution 0.5, friction", damped, 3.0), ("restitution 0.5, no friction", damped_frictionless, 3.0)] {
-        let s = simulate(&model, &[table(params)], &y0, &grid(t_end, 1e-4), 1e-10, 1e-13, 1e-3);
-        assert!(s.iter().all(|x| x.y.iter().all(|v| v.is_finite())), "{label}: NaN");
-        // (δ_v, δ_f) per sample: the −x end's point lies below that end, the fallback at the edge.
-        let split = |x: &Sample| {
-            let x_end = -a * x.y[1].cos();
-            let (mut dv, mut df) = (0.0, 0.0);
-            for c in &x.contacts {
-                if (c.point.x - x_end).abs() < 1e-6 { dv = c.depth } else { df = c.depth }
-            }
-            (dv, df)
-        };
-        let (mut w, mut w_var, mut mixed, mut worst, mut d_drop, mut d_max) = (0.0f64, 0.0f64, 0, 0.0f64, 0.0f64, f64::NEG_INFINITY);
+    let drift = |rtol: f64| {
+        let s = simulate(&model, &[table(elastic)], &y0, &grid(1.0, 1e-4), rtol, rtol * 1e-3, 1e-3);
         let e0 = s[0].energy.total();
-        let mut rise = f64::NEG_INFINITY;
-        let mut running_min = e0;
-        for pair in s.windows(2) {
-            assert!(pair[1].contacts.len() <= 2, "{label}: the +x end touched: {:?}", pair[1].contacts);
-            let ((v0, f0), (v1, f1)) = (split(&pair[0]), split(&pair[1]));
-            // Trapezoid rule for −∫ k δ_fⁿ dδ_v.
-            let dw = -k * 0.5 * (f0.powf(n) + f1.powf(n)) * (v1 - v0);
-            w += dw;
-            w_var += dw.abs();
-            mixed += usize::from(v1 > 0.0 && f1 > 0.0);
-            let e = pair[1].energy.total();
-            rise = rise.max(e - running_min);
-            running_min = running_min.min(e);
-            let dissipated = w - (e - e0);
-            worst = worst.max((e - e0 - w).abs());
-            d_max = d_max.max(dissipated);
-            d_drop = d_drop.max(d_max - dissipated);
-        }
-        let last = s.last().unwrap();
-        // Motion left at the end: the damped run does not come to rest (below).
-        let late = || s.iter().filter(|x| x.t >= t_end - 0.5);
-        let (ke_late, rate_late) = (late().map(|x| x.energy.kinetic).fold(0.0, f64::max), late().map(|x| x.y[3].abs()).fold(0.0, f64::max));
-        println!(
-            "see-saw, {label}: {mixed} of {} samples mixed (end + fallback); fallback work W = {w:.6e} J (Σ|dW| {w_var:.4e} J, drop energy {e_drop:.4e} J); \
-             E(end) − E(0) = {:.6e} J; max |E − E0 − W| {worst:.3e} J; largest energy rise {rise:.3e} J; largest decrease of D = W − ΔE {d_drop:.3e} J; \
-             over the last 0.5 s max kinetic energy {ke_late:.3e} J, max |φ̇| {rate_late:.3e} rad/s",
-            s.len(),
-            last.energy.total() - e0,
-        );
-        assert!(mixed > 1000, "{label}: the run should spend time in the mixed regime ({mixed} samples)");
-        // The leak is real and large: more than 10 % of the drop energy moved.
-        assert!(w_var > 0.1 * e_drop, "{label}: fallback work {w_var} J");
-        // Trapezoid error of W at Δt = 1e-4 s over contact oscillations of
-        // ~50 ms (relative (ωΔt)²/12 ≈ 1e-5 per cycle, plus the kinks where a
-        // point enters) and the integrator's (rtol 1e-10): 1e-3 of Σ|dW|.
-        if params.dissipation == 0.0 {
-            assert!(worst < 1e-3 * w_var, "{label}: E − E0 − W = {worst:e} J, beyond the documented leak (Σ|dW| {w_var:e})");
-        } else {
-            assert!(d_drop < 1e-3 * w_var, "{label}: energy beyond the documented leak grew by {d_drop:e} J");
-        }
+        let mixed = s.iter().filter(|x| x.contacts.iter().any(|c| c.point.x > 0.04) && x.contacts.iter().any(|c| c.point.x < -0.05)).count();
+        (s.iter().map(|x| (x.energy.total() - e0).abs()).fold(0.0, f64::max), mixed)
+    };
+    let ((d8, mixed), (d10, _)) = (drift(1e-8), drift(1e-10));
+    println!("see-saw, elastic: {mixed} samples on the top and the edge at once; |ΔE_total| max {d8:.3e} J at rtol 1e-8, {d10:.3e} J at 1e-10 (drop energy {e_drop:.3e} J)");
+    assert!(mixed > 1000, "the run should spend time on the top and the edge at once ({mixed} samples)");
+    // The integrator's error: 100× tighter rtol must shrink the drift (bound
+    // 3×, measured 4.8×: the chain's points entering at δ = 0, where
+    // `δ^{1.5}` is not smooth, keep BDF's error from scaling with rtol), and
+    // at 1e-10 it must be below 1e-6 of the drop energy (the old detection
+    // gained 3.6× the drop energy here).
+    assert!(d10 < 1e-6 * e_drop && d10 < d8 / 3.0, "energy drift {d8:e} J (rtol 1e-8) → {d10:e} J (1e-10)");
+    for (label, params) in [("restitution 0.5, friction", material(k, n, 0.5, 1.0, 0.8, 0.6, 0.01)), ("restitution 0.5, no friction", material(k, n, 0.5, 1.0, 0.0, 0.0, 0.01))] {
+        let s = simulate(&model, &[table(params)], &y0, &grid(3.0, 1e-3), 1e-10, 1e-13, 1e-3);
+        let energies: Vec<f64> = s.iter().map(|x| x.energy.total()).collect();
+        let rise = largest_rise(&energies);
+        let late = || s.iter().filter(|x| x.t >= 2.5);
+        let ke_late = late().map(|x| x.energy.kinetic).fold(0.0, f64::max);
+        println!("see-saw, {label}: largest energy rise {rise:.3e} J; max kinetic energy over [2.5, 3] s {ke_late:.3e} J");
+        // Damping and friction only take energy: rise below 1e-9 of the drop energy.
+        assert!(rise < 1e-9 * e_drop, "{label}: energy rose by {rise:e} J");
+        // At rest (the old detection kept 1.35e-3 J rocking): 1e-9 of the drop energy.
+        assert!(ke_late < 1e-9 * e_drop, "{label}: still moving, kinetic energy {ke_late:e} J");
     }
 }
