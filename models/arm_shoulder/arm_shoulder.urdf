@@ -128,8 +128,8 @@
     <collision>
       <!-- MODELLING CHOICE: palm + fingers as a capsule of radius 0.025 m (half the palm
            thickness plus soft tissue), 0.18 m overall from the wrist to the fingertips (cylindrical
-           part 0.13 m), hanging below the wrist. A capsule: a rounded palm; lying flat it gets
-           two contact points, its end points (the contact manifold, docs/contact.md). -->
+           part 0.13 m), hanging below the wrist. A capsule: a rounded palm; its contact is measured
+           at its two ends and along its axis (docs/contact.md). -->
       <origin xyz="0 0 -0.09" rpy="0 0 0"/>
       <geometry><capsule radius="0.025" length="0.13"/></geometry>
     </collision>

@@ -48,7 +48,7 @@ pub enum ContactSetupError {
 }
 
 /// One active contact point at the last evaluation (a pair in contact has
-/// one record per point of its manifold, in detection order).
+/// one record per material point in penetration, in detection order).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactRecord {
     /// Body-shape index (see [`ContactSet::shape_names`]).

@@ -67,8 +67,8 @@ impl ContactEvents {
 
     /// The contacts active at sample time `t`.
     ///
-    /// A pair can have several contact points (its manifold, see
-    /// `docs/contact.md`); they are aggregated per (shape, object) pair first:
+    /// A pair can have several contact points (its material points in
+    /// penetration, see `docs/contact.md`); they are aggregated per (shape, object) pair first:
     /// normal force = the **sum** over the pair's points, point = the
     /// normal-force-weighted centroid of the points (their plain mean if every
     /// force is zero), depth = the deepest point's. The episode's peak,
