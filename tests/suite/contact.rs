@@ -14,7 +14,7 @@
 //!    a rotating arm, whose penetration rate is all `ω × (p − o)`, rebounds
 //!    with the set e too;
 //! 3. a block on a slope (plane rotated by the object pose's pitch), a
-//!    sphere (one point) and a box (four corners): below the friction angle
+//!    sphere (one point) and a box (its bottom points): below the friction angle
 //!    it creeps at the root of `μ(v) = tan θ` (< v_t), above it accelerates
 //!    at `g (sin θ − μ_d cos θ)`;
 //! 4. a flexible link (2 elements) swinging its tip sphere onto a plane:
@@ -785,24 +785,25 @@ fn box_dropped_on_a_plane_or_table_rests_level_on_its_bottom_points() {
     let z_rest = h.z - delta;
     for (label, object) in [("plane", plane("floor", [0.0; 3], [0.0; 3], p)), ("table top", table)] {
         let y0 = state(&[0.0, 0.0, h.z + 0.01, 0.05, -0.03], &[0.02, -0.01, 0.0, 0.0, 0.0]);
-        let s = simulate(&model, std::slice::from_ref(&object), &y0, &grid(3.0, 0.01), 1e-10, 1e-13, 1e-2);
+        let s = simulate(&model, std::slice::from_ref(&object), &y0, &grid(4.5, 0.01), 1e-10, 1e-13, 1e-2);
         let at = |t: f64| s.iter().find(|x| (x.t - t).abs() < 1e-9).expect("sample");
-        let s5 = at(2.0);
-        let late = || s.iter().filter(|x| x.t >= 2.0);
+        let s5 = at(3.5);
+        let late = || s.iter().filter(|x| x.t >= 3.5);
         let tilt = late().map(|x| x.y[3].abs().max(x.y[4].abs())).fold(0.0, f64::max);
         let sink = late().map(|x| (x.y[2] - s5.y[2]).abs()).fold(0.0, f64::max);
         let rock = late().map(|x| x.y[8].abs().max(x.y[9].abs())).fold(0.0, f64::max);
         let last = s.last().unwrap();
         let total: f64 = last.contacts.iter().map(|c| c.normal_force).sum();
         println!(
-            "box on {label}: z(2 s) − z_rest = {:.3e} m (δ = {delta:.9e}, W_p = {w_p}); max tilt over [2, 3] s {tilt:.3e} rad, max tilt rate {rock:.3e} rad/s, \
-             max |z − z(2 s)| {sink:.3e} m; {} contact points at 3 s, Σ F_n {total:.9} N (W {w:.9} N)",
+            "box on {label}: z(3.5 s) − z_rest = {:.3e} m (δ = {delta:.9e}, W_p = {w_p}); max tilt over [3.5, 4.5] s {tilt:.3e} rad, max tilt rate {rock:.3e} rad/s, \
+             max |z − z(3.5 s)| {sink:.3e} m; {} contact points at 4.5 s, Σ F_n {total:.9} N (W {w:.9} N)",
             s5.y[2] - z_rest,
             last.contacts.len(),
         );
         // Rocking modes: the bottom's stiffness n k W_p δ^{n−1} ≈ 2e5 N/m
         // spread over the face, damping 3/2 c W ≈ 28 N s/m: decay rates of
-        // tens per second, so by 2 s the drop's tilt (5e-2 rad) is gone and
+        // tens per second and heave at ≈ 7 1/s (`3/2 c W/(2m)`), so by 3.5 s the drop (1 cm, 5e-2 rad) is
+        // below e^{−24} and
         // what is left is the integrator's error (atol 1e-13 on q, i.e.
         // 1e-13 m over the 0.05 m lever: ~1e-12 rad). The equilibrium is
         // exactly level (every bottom point equally deep, the COM over their
@@ -847,20 +848,20 @@ fn capsule_laid_on_a_plane_rests_level_on_its_ends_and_side() {
     let delta = (w / (w_p * k)).powf(1.0 / n);
     let z_rest = r - delta;
     let y0 = state(&[0.0, r + 0.005, 0.1], &[0.01, 0.0, 0.0]);
-    let s = simulate(&model, &[plane("ground", [0.0; 3], [0.0; 3], p)], &y0, &grid(3.0, 0.01), 1e-10, 1e-13, 1e-2);
+    let s = simulate(&model, &[plane("ground", [0.0; 3], [0.0; 3], p)], &y0, &grid(4.5, 0.01), 1e-10, 1e-13, 1e-2);
     let at = |t: f64| s.iter().find(|x| (x.t - t).abs() < 1e-9).expect("sample");
-    let s5 = at(2.0);
-    let late = || s.iter().filter(|x| x.t >= 2.0);
+    let s5 = at(3.5);
+    let late = || s.iter().filter(|x| x.t >= 3.5);
     let tilt = late().map(|x| x.y[2].abs()).fold(0.0, f64::max);
     let sink = late().map(|x| (x.y[1] - s5.y[1]).abs()).fold(0.0, f64::max);
     let last = s.last().unwrap();
     let total: f64 = last.contacts.iter().map(|c| c.normal_force).sum();
     println!(
-        "capsule: z(2 s) − z_rest = {:.3e} m (δ = {delta:.9e}); max tilt over [2, 3] s {tilt:.3e} rad; max |z − z(2 s)| {sink:.3e} m; {} points, Σ F_n {total:.9} N",
+        "capsule: z(3.5 s) − z_rest = {:.3e} m (δ = {delta:.9e}); max tilt over [3.5, 4.5] s {tilt:.3e} rad; max |z − z(3.5 s)| {sink:.3e} m; {} points, Σ F_n {total:.9} N",
         s5.y[1] - z_rest,
         last.contacts.len()
     );
-    // Pitch and heave modes decay at tens per second (as the box): by 2 s the
+    // Pitch and heave modes decay at 7 1/s and more (as the box): by 3.5 s the
     // residual is the integrator's (~1e-13 m / 0.065 m). Bound 1e-9 rad.
     assert!(tilt < 1e-9, "tilt {tilt:e} rad after settling");
     assert!((s5.y[1] - z_rest).abs() < 1e-11, "rests at {} m, closed form {z_rest} m", s5.y[1]);

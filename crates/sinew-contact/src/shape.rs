@@ -24,6 +24,10 @@ use crate::error::{finite, non_negative, positive, ContactError};
 ///   size (a body pushed through the surface past its centre is pushed out
 ///   the far side). As a *body* shape it is replaced by the convex hull of its
 ///   vertices (split a non-convex bone into several body shapes).
+///
+/// For contact a body `Box` or `Cylinder` is rounded by a quarter of its
+/// smallest half dimension ([`crate::points::ROUNDING`]); see
+/// [`crate::points`] for the material points of each shape.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Shape {
     /// Half-space below local z = 0.
