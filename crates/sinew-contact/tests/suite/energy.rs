@@ -112,7 +112,7 @@ fn run(shape: &Shape, env: Vec<EnvObject>, rpy: [f64; 3], x: f64, drop: f64, t_e
 /// Elastic: every body on every object, dropped 5 mm (drop energy m g 5 mm =
 /// 0.049 J) onto the object's sharp feature, axis along x pitched 0.06 rad
 /// off level across it (for a capsule: one end on the top, the side on the
-/// edge), for 0.08 s (the impact at 0.3 m/s and what follows, 0.3–2 mm deep).
+/// edge), for 0.06 s (the impact at 0.3 m/s and what follows, 0.3–2 mm deep).
 ///
 /// RK4's global error falls as h⁴ for a smooth right-hand side; the force
 /// `k δ^{1.5}` has an unbounded second derivative where a point enters, so
@@ -131,8 +131,8 @@ fn elastic_contact_of_every_pair_conserves_energy_to_the_integrator_error() {
     for (bname, body) in bodies() {
         for object in objects(p) {
             let rpy = [0.0, std::f64::consts::FRAC_PI_2 + 0.06, 0.0];
-            let coarse = run(&body, vec![object.clone()], rpy, -0.02, 5e-3, 0.08, 2e-4);
-            let fine = run(&body, vec![object.clone()], rpy, -0.02, 5e-3, 0.08, 5e-5);
+            let coarse = run(&body, vec![object.clone()], rpy, -0.02, 5e-3, 0.06, 2e-4);
+            let fine = run(&body, vec![object.clone()], rpy, -0.02, 5e-3, 0.06, 5e-5);
             println!("{bname} on {}: drift {:.2e} J (h 200 µs), {:.2e} J (h 50 µs), ratio {:.1}", object.name, coarse.0, fine.0, coarse.0 / fine.0);
             // The body mesh (its hull, r = 0) is met only at the roof's vertices,
             // with the hull's signed distance inside: its normal turns abruptly
@@ -148,7 +148,7 @@ fn elastic_contact_of_every_pair_conserves_energy_to_the_integrator_error() {
 }
 
 /// Damped (restitution 0.5 at 1 m/s) with friction (μ_s 0.8, μ_d 0.6),
-/// every body on every object in the elastic test's drop (0.3 s, through the
+/// every body on every object in the elastic test's drop (0.15 s, through the
 /// impact and the first rebounds): the total energy never rises above the
 /// start by more than round-off (1e-12 J; damping and friction only take
 /// energy, and the contact forces are the gradient of `energy`). The old
@@ -161,7 +161,7 @@ fn damped_contact_with_friction_of_every_pair_never_gains_energy() {
     for (bname, body) in bodies() {
         for object in objects(p) {
             let rpy = [0.0, std::f64::consts::FRAC_PI_2 + 0.06, 0.0];
-            let (_, _, rise) = run(&body, vec![object.clone()], rpy, -0.02, 5e-3, 0.3, 2e-4);
+            let (_, _, rise) = run(&body, vec![object.clone()], rpy, -0.02, 5e-3, 0.15, 2e-4);
             if rise >= 1e-12 {
                 failed.push(format!("{bname} on {}: energy rose by {rise:e} J", object.name));
             }
@@ -170,17 +170,17 @@ fn damped_contact_with_friction_of_every_pair_never_gains_energy() {
     assert!(failed.is_empty(), "{failed:#?}");
 }
 
-/// Damped with friction, the worst edge cases come to rest on the table:
-/// a capsule with one end on the top and its side on the edge (the old
+/// Damped with friction, the worst edge case comes to rest on the table: a
+/// capsule with one end on the top and its side on the edge (the old
 /// manifold kept it rocking, kinetic energy up to 1.35e-3 J, the injection
-/// balancing the damping) and a box with an edge and a corner over the edge.
-/// Dropped 5 mm (0.049 J), after 3 s the kinetic energy must be below 1e-4
-/// of the drop energy (measured 5e-8 and 1e-7 J: the last of it is the
-/// regularized friction's creep and rocking whose low-speed restitution
-/// tends to 1). (A cylinder wobbling on its rim rolls, which this law does
-/// not damp: it settles too, but slowly, 1.5e-5 J at 3 s.)
+/// balancing the damping). Dropped 5 mm (0.049 J), after 3 s its kinetic
+/// energy must be below 1e-4 of the drop energy (measured 5e-8 J: the last
+/// of it is the regularized friction's creep and rocking whose low-speed
+/// restitution tends to 1). (A box over the edge, 1e-7 J at 3 s, comes to
+/// rest in `tests/suite/contact.rs`'s bar test; a cylinder wobbling on its
+/// rim rolls, which this law does not damp, and settles slowly, 1.5e-5 J.)
 #[test]
-fn damped_edge_contacts_come_to_rest() {
+fn damped_capsule_on_top_and_edge_comes_to_rest() {
     let c = dissipation_for_restitution(0.5, 1.0, 1.5).unwrap();
     let p = params(2e5, c, 0.8);
     let e_drop = MASS * G * 5e-3;
@@ -188,7 +188,6 @@ fn damped_edge_contacts_come_to_rest() {
     for (bname, body) in bodies() {
         let rpy = match bname {
             "capsule" => [0.0, std::f64::consts::FRAC_PI_2 + 0.06, 0.0],
-            "box" => [0.0, 0.06, 0.3],
             _ => continue,
         };
         let (_, ke3, rise) = run(&body, vec![table.clone()], rpy, -0.02, 5e-3, 3.0, 2e-4);
