@@ -4,6 +4,7 @@
 
 mod common;
 mod arm_shoulder_model;
+mod budget;
 mod contact;
 mod custom_joints;
 mod convergence;
@@ -11,6 +12,7 @@ mod driving;
 mod energy;
 mod evaluation_cache;
 mod feedback;
+mod figures;
 mod flexible_fields;
 mod forearm_claims;
 mod hostile_input;
