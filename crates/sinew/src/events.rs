@@ -67,8 +67,8 @@ impl ContactEvents {
 
     /// The contacts active at sample time `t`.
     ///
-    /// A pair can have several contact points (its manifold, see
-    /// `docs/contact.md`); they are aggregated per (shape, object) pair first:
+    /// A pair can have several contact points (its material points in
+    /// penetration, see `docs/contact.md`); they are aggregated per (shape, object) pair first:
     /// normal force = the **sum** over the pair's points, point = the
     /// normal-force-weighted centroid of the points (their plain mean if every
     /// force is zero), depth = the deepest point's. The episode's peak,
@@ -183,7 +183,7 @@ mod tests {
     }
 
     fn rec(shape: usize, object: usize, x: f64, depth: f64, f: f64) -> ContactRecord {
-        ContactRecord { shape, object, point: Vector3::new(x, 0.0, -depth), normal: Vector3::z(), depth, normal_force: f, force: Vector3::new(0.0, 0.0, f) }
+        ContactRecord { shape, object, point: Vector3::new(x, 0.0, -depth), normal: Vector3::z(), depth, weight: 1.0, normal_force: f, force: Vector3::new(0.0, 0.0, f) }
     }
 
     /// Several points of one pair make one episode: summed force (peak and
