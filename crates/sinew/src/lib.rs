@@ -1,6 +1,6 @@
 //! The sinew runner: scenario execution, model checking, drawing, benchmarking
 //! and modal analysis behind the `sinew` command (`run`, `check`, `draw`,
-//! `bench`, `modes`, `section`), and the file and figure writing that the live recorder
+//! `bench`, `modes`, `section`, `sweep`), and the file and figure writing that the live recorder
 //! `sinew-record` shares (`src/bin/` holds it and `sinew-strain-monitor`). The
 //! library form lets the workspace tests drive exactly what the command does.
 
@@ -22,3 +22,4 @@ pub mod run;
 pub mod sample;
 pub mod stress;
 pub mod section;
+pub mod sweep;

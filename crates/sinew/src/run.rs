@@ -382,6 +382,12 @@ pub fn load(path: &Path) -> anyhow::Result<(Scenario, Model)> {
         let line = scenario.locate("model").map(|l| format!(":{l}")).unwrap_or_default();
         format!("{}{line}: model: the model this scenario names could not be loaded", path.display())
     })?;
+    apply_scenario(path, &scenario, &mut model)?;
+    Ok((scenario, model))
+}
+
+/// What a scenario changes in its model: the gravity override and the payloads.
+pub fn apply_scenario(path: &Path, scenario: &Scenario, model: &mut Model) -> anyhow::Result<()> {
     if let Some(g) = scenario.gravity {
         model.gravity = nalgebra::Vector3::from(g);
     }
@@ -394,7 +400,7 @@ pub fn load(path: &Path) -> anyhow::Result<(Scenario, Model)> {
         };
         add_payload(&mut model.bodies[b], p);
     }
-    Ok((scenario, model))
+    Ok(())
 }
 
 /// Combine a payload with a body's mass properties: total mass, mass-weighted

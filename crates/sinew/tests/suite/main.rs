@@ -8,3 +8,4 @@ mod hostile;
 mod live;
 mod modes;
 mod section;
+mod sweep;
