@@ -57,7 +57,8 @@ struct RawParameter {
     values: Option<Vec<f64>>,
     #[serde(default)]
     grid: Option<Grid>,
-    #[serde(default)]
+    // `{ uniform: { low, high } }`: a one-key map names the variant.
+    #[serde(default, with = "serde_yaml::with::singleton_map")]
     distribution: Option<Distribution>,
     #[serde(default)]
     mode: Mode,

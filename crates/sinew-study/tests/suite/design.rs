@@ -21,7 +21,7 @@ fn generator_matches_reference_outputs() {
 /// round-off in the rational functions.
 #[test]
 fn normal_quantile_matches_tables() {
-    let cases = [
+    let cases: [(f64, f64); 7] = [
         (0.975, 1.959_963_984_540_053_6),
         (0.995, 2.575_829_303_548_9),
         (1e-10, -6.361_340_902_404_056),
@@ -116,7 +116,7 @@ fn uniform_samples_have_the_uniform_moments() {
 fn log_normal_quantiles() {
     let d = Distribution::LogNormal { median: 2.0, sigma: 0.3 };
     assert_eq!(d.quantile(0.5), 2.0);
-    let z = 1.959_963_984_540_053_6;
+    let z: f64 = 1.959_963_984_540_053_6;
     assert!((d.quantile(0.975) - 2.0 * (0.3 * z).exp()).abs() < 1e-14);
     assert!(Distribution::Normal { mean: 0.0, sd: 0.0 }.check().is_err());
 }

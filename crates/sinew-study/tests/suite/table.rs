@@ -49,6 +49,7 @@ fn parquet_reads_back_the_same_values() {
     assert_eq!(b.num_rows(), 3);
     let names: Vec<String> = b.schema().fields().iter().map(|f| f.name().clone()).collect();
     assert_eq!(names, ["run", "hash", "status", "error", "model.x", "scenario.y", "a", "b"]);
+    use arrow_array::Array;
     use arrow_array::cast::AsArray;
     use arrow_array::types::{Float64Type, UInt64Type};
     assert_eq!(b.column(0).as_primitive::<UInt64Type>().values().to_vec(), vec![0, 1, 2]);

@@ -68,7 +68,13 @@ pub fn load_run(study: &Study, run: &ResolvedRun) -> anyhow::Result<(Scenario, M
     let what = || {
         let values: Vec<String> = study.parameters.iter().zip(&run.spec.values).map(|(p, v)| format!("{} = {v}", p.name)).collect();
         let lines: Vec<String> = study.parameters.iter().filter_map(|p| p.line).map(|l| l.to_string()).collect();
-        format!("{}:{}: run {} ({}) is refused", study.file.display(), lines.join(","), run.spec.index, values.join(", "))
+        format!(
+            "{}:{}: run {} ({}) is refused (line numbers below are of its YAML with the values applied)",
+            study.file.display(),
+            lines.join(","),
+            run.spec.index,
+            values.join(", ")
+        )
     };
     let dir = study.scenario_path.parent().unwrap_or(Path::new(""));
     let scenario = sinew_scenario::load_from_str(&run.scenario_yaml, &study.scenario_path, dir).map_err(anyhow::Error::from).with_context(what)?;

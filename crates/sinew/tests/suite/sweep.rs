@@ -49,11 +49,20 @@ fn one_and_two_workers_give_bitwise_equal_tables_and_resume_redoes_only_what_is_
     let table = one.table.unwrap();
     assert_eq!(table.rows.len(), 8);
     assert!(table.metrics.contains(&"forearm.max_principal_strain".to_string()));
-    // Physics sanity, independent of the sweep code: a stronger biceps pulls
-    // harder on the bone, so over the 0.1 s the peak tendon strain of the
-    // biceps rises with its strength factor at fixed E (runs 0, 2, 4, 6).
-    let strain = table.column("biceps.tendon_strain").unwrap();
-    assert!(strain[0] < strain[2] && strain[2] < strain[4] && strain[4] < strain[6], "{strain:?}");
+    // Physics, independent of the sweep code: a stronger biceps pulls
+    // harder, so at fixed E (runs 0, 2, 4, 6) the peak biceps tendon force
+    // rises with its strength factor.
+    let force = table.column("biceps.tendon_force").unwrap();
+    assert!(force[0] < force[2] && force[2] < force[4] && force[4] < force[6], "{force:?}");
+    // And the bone: bending strain ε = M c / (E I) (Euler–Bernoulli), so at
+    // the same muscle force the peak strain scales as 1/E: runs 2k (15 GPa)
+    // and 2k+1 (19 GPa). The moments are not quite the same (the beam's own
+    // dynamics shift with its frequency ∝ √E): 5 % allows that (2–4 % seen).
+    let strain = table.column("forearm.max_principal_strain").unwrap();
+    for k in 0..4 {
+        let ratio = strain[2 * k + 1] / strain[2 * k];
+        assert!((ratio / (15.0 / 19.0) - 1.0).abs() < 0.05, "run {}: ε ratio {ratio}", 2 * k);
+    }
 
     // A kill midway, simulated: one result lost, one cut off mid-write.
     let hash = |i: usize| table.rows[i].hash.clone();
