@@ -587,7 +587,10 @@ pub(crate) fn compile(spec: &ModelSpec, y: &Ctx<'_>, urdf_text: &str, urdf_file:
         passive_moments.push(PassiveMoment { joint, law });
     }
 
-    // Muscles.
+    // Wrap surfaces, then muscles.
+    let mut cx = crate::paths::PathContext { bodies: &bodies, flexible: &flexible, coordinates: &coordinates, couplers: &couplers, surfaces: &[] };
+    let wrap_surfaces = crate::paths::compile_surfaces(y, spec, &cx)?;
+    cx.surfaces = &wrap_surfaces;
     let mut muscles = Vec::with_capacity(spec.muscles.len());
     for (i, ms) in spec.muscles.iter().enumerate() {
         let p = root.key("muscles").index(i);
@@ -597,12 +600,7 @@ pub(crate) fn compile(spec: &ModelSpec, y: &Ctx<'_>, urdf_text: &str, urdf_file:
         if spec.muscles[..i].iter().any(|o| o.name == ms.name) {
             return Err(y.invalid(&p.key("name"), "a unique muscle name", format!("{:?} a second time", ms.name)));
         }
-        let body = |bp: &FieldPath, name: &str| -> R<BodyId> {
-            bodies.iter().position(|b| b.name == name).ok_or_else(|| {
-                y.invalid(bp, format!("the name of a URDF link (one of: {})", link_names()), format!("{name:?}"))
-            })
-        };
-        muscles.push(compile_muscle(y, &p, ms, &moving_joint, &body, &flexible)?);
+        muscles.push(compile_muscle(y, &p, ms, &moving_joint, &cx)?);
     }
 
     check_state_count(y, n_coords, muscles.len())?;
@@ -643,6 +641,7 @@ pub(crate) fn compile(spec: &ModelSpec, y: &Ctx<'_>, urdf_text: &str, urdf_file:
         couplers,
         n_joint_coords,
         n_coords,
+        wrap_surfaces,
     })
 }
 
@@ -765,8 +764,7 @@ fn compile_muscle(
     p: &FieldPath,
     ms: &MuscleSpec,
     moving_joint: &dyn Fn(&FieldPath, &str) -> R<JointId>,
-    body: &dyn Fn(&FieldPath, &str) -> R<BodyId>,
-    flexible: &[FlexibleLink],
+    cx: &crate::paths::PathContext<'_>,
 ) -> R<Muscle> {
     crate::opensim_muscle::check_model_fields(y, p, ms)?;
     let f_o = y.positive(&p.key("max_isometric_force"), ms.max_isometric_force, "N")?;
@@ -788,27 +786,12 @@ fn compile_muscle(
         if points.len() < 2 {
             return Err(y.invalid(&lp, "at least 2 points (origin and insertion)", format!("{} point(s)", points.len())));
         }
-        let mut path_points = Vec::with_capacity(points.len());
-        for (k, pt) in points.iter().enumerate() {
-            let ep = lp.index(k);
-            let b = body(&ep.key("body"), &pt.body)?;
-            let position = y.vec3_max(&ep.key("position"), &pt.position, MAX_LENGTH, "m")?;
-            if let Some(fl) = flexible.iter().find(|f| f.body == b) {
-                let s = position.dot(&fl.axis);
-                if !(-1e-9..=fl.beam.length() + 1e-9).contains(&s) {
-                    return Err(y.invalid(
-                        &ep.key("position"),
-                        format!("a point whose component along the beam axis of flexible link {:?} is in [0, {}] m", pt.body, fl.beam.length()),
-                        format!("{s} m"),
-                    ));
-                }
-            }
-            path_points.push(PathPoint { body: b, position });
-        }
-        if path_points.windows(2).all(|w| w[0].body == w[1].body) {
+        let path_points = crate::paths::compile_points(y, &lp, points, cx)?;
+        if path_points.windows(2).all(|w| w[0].body == w[1].body) && path_points.iter().all(|p| p.moving.is_none() && p.active_when.is_none()) {
             return Err(y.invalid(&lp, "points on at least two different links (a muscle must cross a joint)", format!("every point on {:?}", points[0].body)));
         }
-        return Ok(Muscle { name: ms.name.clone(), mtu, length_at_zero: 0.0, moment_arms: Vec::new(), path_points });
+        let wraps = crate::paths::compile_wraps(y, &pp.key("wraps"), ms.path.wraps.as_deref().unwrap_or(&[]), points.len(), cx)?;
+        return Ok(Muscle { name: ms.name.clone(), mtu, length_at_zero: 0.0, moment_arms: Vec::new(), path_points, wraps });
     }
     let Some(length_at_zero) = ms.path.length_at_zero else {
         return Err(y.invalid(&pp, "a path with points, or with length_at_zero [m] and moment_arms", "no length_at_zero and no points"));
@@ -849,5 +832,8 @@ fn compile_muscle(
         .map_err(|e| y.muscle_err(&ep, e))?;
         moment_arms.push((joint, poly));
     }
-    Ok(Muscle { name: ms.name.clone(), mtu, length_at_zero, moment_arms, path_points: Vec::new() })
+    if ms.path.wraps.is_some() {
+        return Err(y.invalid(&pp.key("wraps"), "wraps only on a geometric path (with points)", "wraps with length_at_zero + moment_arms"));
+    }
+    Ok(Muscle { name: ms.name.clone(), mtu, length_at_zero, moment_arms, path_points: Vec::new(), wraps: Vec::new() })
 }

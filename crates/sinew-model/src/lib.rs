@@ -25,6 +25,7 @@ pub mod limits;
 mod locate;
 pub mod model;
 mod opensim_muscle;
+mod paths;
 mod section;
 pub mod spec;
 mod urdf;

@@ -61,6 +61,8 @@ pub struct Model {
     pub n_joint_coords: usize,
     /// Total number of generalized coordinates (joint + flex).
     pub n_coords: usize,
+    /// Wrap surfaces of the muscle paths.
+    pub wrap_surfaces: Vec<WrapSurface>,
 }
 
 /// Provenance of a model.
@@ -582,13 +584,108 @@ impl FlexibleLink {
     }
 }
 
-/// A point of a geometric muscle path.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A point of a geometric muscle path: fixed in its body, conditional
+/// (OpenSim's ConditionalPathPoint: in the path only while a coordinate is in
+/// a range) or moving (OpenSim's MovingPathPoint: its body-frame position a
+/// function of coordinates).
+#[derive(Debug, Clone, PartialEq)]
 pub struct PathPoint {
-    /// Body it is fixed in.
+    /// Body it is in.
     pub body: BodyId,
-    /// Position in the body frame [m].
+    /// Position in the body frame [m]; for a moving point, its position at
+    /// the coordinates' defaults (for summaries; the dynamics use [`PathPoint::moving`]).
     pub position: Vector3<f64>,
+    /// When the point is active (`None`: always).
+    pub active_when: Option<PointCondition>,
+    /// The body-frame position as functions of coordinates (`None`: fixed at `position`).
+    pub moving: Option<Box<[MovingComponent; 3]>>,
+}
+
+/// OpenSim's tolerance on a conditional path point's range (`ConditionalPathPoint::isActive`).
+pub const CONDITION_TOLERANCE: f64 = 1e-5;
+
+/// A conditional path point's condition: active while `lo − 1e-5 ≤ x ≤ hi + 1e-5`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointCondition {
+    /// The coordinate `x`.
+    pub source: AxisSource,
+    /// `[lo, hi]` [rad or m].
+    pub range: (f64, f64),
+}
+
+impl PointCondition {
+    /// Whether the point is active at `q` (OpenSim's tolerance [`CONDITION_TOLERANCE`]).
+    pub fn is_active(&self, q: &[f64], couplers: &[Coupler]) -> bool {
+        let x = source_value(self.source, q, couplers).0;
+        x >= self.range.0 - CONDITION_TOLERANCE && x <= self.range.1 + CONDITION_TOLERANCE
+    }
+}
+
+/// One body-frame component of a moving path point, `r = f(clamp(x, lo, hi))`
+/// [m] (OpenSim's `MovingPathPoint::getLocation` clamps to the coordinate's range).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MovingComponent {
+    /// `f` [m].
+    pub function: Function,
+    /// The coordinate `x` (`Fixed(0)` without one: OpenSim evaluates at 0).
+    pub source: AxisSource,
+    /// The coordinate's range `[lo, hi]`, if it has one.
+    pub clamp: Option<(f64, f64)>,
+}
+
+impl MovingComponent {
+    /// `(r, ∂r/∂q_c, c)` at `q`: `f(x)` and `f'(x) dx/dq_c` with `x` clamped
+    /// (zero slope outside the range), `c` the index in `q` it moves with.
+    pub fn eval(&self, q: &[f64], couplers: &[Coupler]) -> (f64, f64, Option<usize>) {
+        let (x, dx, c) = source_value(self.source, q, couplers);
+        match self.clamp {
+            Some((lo, hi)) if x < lo || x > hi => (self.function.value(x.clamp(lo, hi)), 0.0, c),
+            _ => {
+                let e = self.function.eval(x);
+                (e.value, e.d1 * dx, c)
+            }
+        }
+    }
+}
+
+/// `(x, dx/dq_c, c)` of a coordinate source at `q` (a coupled coordinate
+/// `scale f(q_i)` by the chain rule).
+fn source_value(source: AxisSource, q: &[f64], couplers: &[Coupler]) -> (f64, f64, Option<usize>) {
+    match source {
+        AxisSource::Fixed(x) => (x, 0.0, None),
+        AxisSource::Coordinate(c) => (q[c], 1.0, Some(c)),
+        AxisSource::Coupled(k) => {
+            let cp = &couplers[k];
+            let (x, dx, _) = cp.eval(q[cp.independent]);
+            (x, dx, Some(cp.independent))
+        }
+    }
+}
+
+/// A wrap surface fixed in a body (OpenSim's WrapCylinder, WrapSphere,
+/// WrapEllipsoid): shape, size and quadrant ([`sinew_wrap::Surface`]) in a
+/// frame W at `origin` in the body frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WrapSurface {
+    /// Name.
+    pub name: String,
+    /// Body it is fixed in (on a flexible link, W moves and turns with the
+    /// section at the station of its origin).
+    pub body: BodyId,
+    /// Shape, size and quadrant.
+    pub surface: sinew_wrap::Surface,
+    /// `X_BW`: the surface frame in the body frame.
+    pub origin: Isometry3<f64>,
+}
+
+/// A wrap of a muscle path over a surface (OpenSim's PathWrap).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PathWrap {
+    /// Index into [`Model::wrap_surfaces`].
+    pub surface: usize,
+    /// 0-based indices `(first, last)` into the muscle's `path_points`
+    /// between which it may wrap (the whole path by default).
+    pub range: (usize, usize),
 }
 
 /// A musculotendon actuator with a moment-arm path.
@@ -606,6 +703,8 @@ pub struct Muscle {
     /// A geometric path instead (if non-empty): `l_mt = Σ |p_{k+1} − p_k|`,
     /// and the generalized force on every speed `u_r` is `−F_t ∂l_mt/∂q_r`.
     pub path_points: Vec<PathPoint>,
+    /// Wraps of the geometric path over surfaces, in order.
+    pub wraps: Vec<PathWrap>,
 }
 
 /// The muscle model of a musculotendon actuator, with its parameters.

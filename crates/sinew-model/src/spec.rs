@@ -42,6 +42,56 @@ pub struct ModelSpec {
     /// (OpenSim's CoordinateCouplerConstraint). Default: none.
     #[serde(default)]
     pub coupled_coordinates: Vec<CoupledCoordinateSpec>,
+    /// Surfaces muscle paths wrap over (OpenSim's WrapCylinder, WrapSphere,
+    /// WrapEllipsoid), named by `muscles[].path.wraps`. Default: none.
+    #[serde(default)]
+    pub wrap_surfaces: Vec<WrapSurfaceSpec>,
+}
+
+/// A wrap surface fixed in a link (OpenSim's WrapObject): a cylinder along
+/// its frame's z axis, a sphere or an ellipsoid, centred at its frame's origin.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WrapSurfaceSpec {
+    /// Name, unique among the wrap surfaces.
+    pub name: String,
+    /// URDF link it is fixed in (on a flexible link its frame moves and turns
+    /// with the bent bone at the station of its origin along the axis).
+    pub body: String,
+    /// `cylinder`, `sphere` or `ellipsoid`.
+    pub shape: WrapShapeName,
+    /// Radius [m] (cylinder, sphere).
+    #[serde(default)]
+    pub radius: Option<f64>,
+    /// Length along the frame's z axis [m] (cylinder).
+    #[serde(default)]
+    pub length: Option<f64>,
+    /// Semi-axes along the frame's x, y, z [m] (ellipsoid).
+    #[serde(default)]
+    pub semi_axes: Option<[f64; 3]>,
+    /// The surface frame's origin in the link frame [m]. Default 0.
+    #[serde(default)]
+    pub translation: [f64; 3],
+    /// Body-fixed X-Y-Z Euler angles of the surface frame in the link frame [rad],
+    /// `R = Rx Ry Rz` (OpenSim's `xyz_body_rotation`). Default 0.
+    #[serde(default)]
+    pub orientation: [f64; 3],
+    /// OpenSim's `quadrant`: `all` (or `All`, `ALL`, `Unassigned`), `x`/`+x`, `-x`,
+    /// `y`/`+y`, `-y`, `z`/`+z`, `-z` (upper case too). Default `all`.
+    #[serde(default)]
+    pub quadrant: Option<String>,
+}
+
+/// The shape of a wrap surface.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WrapShapeName {
+    /// Circular cylinder along z: `radius`, `length`.
+    Cylinder,
+    /// Sphere: `radius`.
+    Sphere,
+    /// Ellipsoid: `semi_axes`.
+    Ellipsoid,
 }
 
 /// A custom joint: a URDF joint of type `fixed` whose `<origin>` is the
@@ -797,17 +847,82 @@ pub struct PathSpec {
     /// Origin, via points and insertion, in order: `l_mt = Σ |p_{k+1} − p_k|`.
     #[serde(default)]
     pub points: Option<Vec<PathPointSpec>>,
+    /// Wrap surfaces the path may pass over, in order (OpenSim's PathWrapSet).
+    /// Only with `points`. Default: none.
+    #[serde(default)]
+    pub wraps: Option<Vec<PathWrapSpec>>,
 }
 
-/// A point of a geometric muscle path, fixed in a link (on a flexible link it
-/// moves with the bent bone at its station along the axis).
+/// A point of a geometric muscle path in a link (on a flexible link it moves
+/// with the bent bone at its station along the axis): fixed (`position`),
+/// conditional (`position` and `active_when`, OpenSim's ConditionalPathPoint)
+/// or moving (`moving`, OpenSim's MovingPathPoint).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PathPointSpec {
     /// URDF link name.
     pub body: String,
-    /// Position in the link frame [m].
-    pub position: [f64; 3],
+    /// Position in the link frame [m]. Required unless `moving` (then absent).
+    #[serde(default)]
+    pub position: Option<[f64; 3]>,
+    /// The point is in the path only while a coordinate is in a range. Optional.
+    #[serde(default)]
+    pub active_when: Option<PointConditionSpec>,
+    /// The position in the link frame as functions of coordinates. Optional.
+    #[serde(default)]
+    pub moving: Option<MovingPointSpec>,
+}
+
+/// When a conditional path point is active: `lo − 1e-5 ≤ q ≤ hi + 1e-5`
+/// (OpenSim's `ConditionalPathPoint::isActive`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PointConditionSpec {
+    /// A joint coordinate's name (a URDF joint's, or a custom joint's coordinate).
+    pub coordinate: String,
+    /// `[lo, hi]`, `lo ≤ hi` [rad or m, the coordinate's unit].
+    pub range: [f64; 2],
+}
+
+/// A moving path point's position in the link frame, one function per
+/// component (OpenSim's MovingPathPoint `x_location`, `y_location`, `z_location`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MovingPointSpec {
+    /// x [m]. Default `{ function: { constant: 0 } }`.
+    #[serde(default)]
+    pub x: Option<MovingComponentSpec>,
+    /// y [m]. Default constant 0.
+    #[serde(default)]
+    pub y: Option<MovingComponentSpec>,
+    /// z [m]. Default constant 0.
+    #[serde(default)]
+    pub z: Option<MovingComponentSpec>,
+}
+
+/// One component of a moving path point: `function(q)` [m] with `q` the
+/// coordinate clamped to its range (OpenSim's `MovingPathPoint::getLocation`),
+/// or `function(0)` without a coordinate.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MovingComponentSpec {
+    /// A joint coordinate's name. Optional.
+    #[serde(default)]
+    pub coordinate: Option<String>,
+    /// `x = f(q)` [m as a function of rad or m].
+    pub function: FunctionSpec,
+}
+
+/// A wrap of a path over a surface (OpenSim's PathWrap).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PathWrapSpec {
+    /// A `wrap_surfaces` name.
+    pub surface: String,
+    /// 1-based indices `[first, last]` of the path points between which it may
+    /// wrap (OpenSim's `PathWrap::range`); `[-1, -1]` or absent: the whole path.
+    #[serde(default)]
+    pub range: Option<[i64; 2]>,
 }
 
 /// Moment arm about one joint, as a polynomial in the joint coordinate.
