@@ -19,6 +19,7 @@ mod linearized_modes;
 mod muscle_paths;
 mod opensim_muscle_forward;
 mod paper_equations;
+mod path_features;
 mod quasi_static;
 mod rapier_oracle;
 mod reactions;

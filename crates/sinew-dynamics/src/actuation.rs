@@ -2,10 +2,9 @@
 //! forces, passive joint moments and joint-limit stops ([`Dynamics::fwd_actuation`]);
 //! musculotendon lengths and the initial state with the fibers in equilibrium.
 
-use nalgebra::{DVector, Vector3};
+use nalgebra::DVector;
 use sinew_model::{Model, MuscleModel};
 
-use crate::anchor::apply_point_force;
 use crate::kinematics::zero_small;
 use crate::{Dynamics, DynamicsError, Inputs};
 
@@ -22,6 +21,7 @@ impl Dynamics<'_> {
     /// input torques.
     pub fn fwd_actuation(&mut self, q: &[f64], u: &[f64], ms: &[f64], inputs: Inputs<'_>) -> Result<(), DynamicsError> {
         let m = self.model;
+        self.update_paths(q, u)?;
         let mut tau = std::mem::take(&mut self.ws.joint_torque);
         let mut gf = std::mem::replace(&mut self.ws.gen_force, DVector::zeros(0));
         zero_small(&mut tau);
@@ -40,14 +40,14 @@ impl Dynamics<'_> {
             let geometric = !anchors.is_empty();
             let mut arms = [0.0; KEPT_ARMS];
             let terms = &self.muscle_arms[i][..];
-            let l_mt = if geometric { self.path_length(i, q) } else { polynomial_length_and_arms(mu.length_at_zero, terms, q, &mut arms) };
+            let l_mt = if geometric { self.ws.paths[i].length } else { polynomial_length_and_arms(mu.length_at_zero, terms, q, &mut arms) };
             let exc = inputs.excitations.get(i).copied().unwrap_or(0.0);
             let state = [st[0], st[1], st[2]];
             let evaluated = match (&mu.mtu, consts) {
                 (MuscleModel::Sinew(mtu), Some(c)) => mtu.derivatives_with(c, exc, state, l_mt),
                 (MuscleModel::Sinew(mtu), None) => mtu.derivatives_with(&mtu.constants(), exc, state, l_mt),
                 (MuscleModel::OpenSim(os), _) => {
-                    let v_mt = if geometric { self.path_speed(i) } else { polynomial_speed(terms, &arms, q, u) };
+                    let v_mt = if geometric { self.ws.paths[i].speed } else { polynomial_speed(terms, &arms, q, u) };
                     os.evaluate(exc, state, l_mt, v_mt).map(|o| (os.rates(&o), o.outputs()))
                 }
             };
@@ -69,9 +69,7 @@ impl Dynamics<'_> {
                     tau[t.coord] += r * ft;
                 }
             } else if ft != 0.0 {
-                self.path_forces(i, ft, |a, f| {
-                    apply_point_force(self.anchor_frame(a), &self.anchor_deps[a], &self.anchor_position(a), &f, gf.as_mut_slice());
-                });
+                self.path_generalized_force(i, ft, gf.as_mut_slice());
             }
         }
         for p in &m.passive_moments {
@@ -94,45 +92,20 @@ impl Dynamics<'_> {
         result
     }
 
-    /// Musculotendon length of muscle `i` at `q`, after stage 1 for a
-    /// geometric path: `l_mt(0) − Σ_j ∫_0^{q_j} r_j` or `Σ_k |p_{k+1} − p_k|` [m].
+    /// Stage 2a: every geometric path at `(q, u)`, after stage 1 ([`Dynamics::update_path`]).
+    pub(crate) fn update_paths(&mut self, q: &[f64], u: &[f64]) -> Result<(), DynamicsError> {
+        for i in 0..self.model.muscles.len() {
+            if !self.muscle_anchors[i].is_empty() {
+                self.update_path(i, q, u)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Musculotendon length of muscle `i` at `q` [m]: `l_mt(0) − Σ_j ∫_0^{q_j} r_j`,
+    /// or a geometric path's after [`Dynamics::update_paths`].
     pub(crate) fn path_length(&self, i: usize, q: &[f64]) -> f64 {
-        let ids = &self.muscle_anchors[i];
-        if ids.is_empty() {
-            polynomial_length(self.model, i, q)
-        } else {
-            ids.windows(2).map(|w| (self.anchor_position(w[1]) - self.anchor_position(w[0])).norm()).sum()
-        }
-    }
-
-    /// Lengthening speed of muscle `i`'s geometric path after stage 1 [m/s]:
-    /// `dl_mt/dt = Σ_k ê_k · (v_{k+1} − v_k)`, `ê_k` the unit vector from point `k` to `k + 1`
-    /// and `v_k` the velocity of point `k`.
-    pub(crate) fn path_speed(&self, i: usize) -> f64 {
-        let ids = &self.muscle_anchors[i];
-        ids.windows(2)
-            .map(|w| {
-                let e = (self.anchor_position(w[1]) - self.anchor_position(w[0])).try_normalize(0.0).unwrap_or_else(Vector3::zeros);
-                e.dot(&(self.anchor_velocity(w[1]) - self.anchor_velocity(w[0])))
-            })
-            .sum()
-    }
-
-    /// The point forces of muscle `i`'s geometric path at tension `ft`, each
-    /// handed to `apply(anchor, force)`: at every via point `F_t (ê_k − ê_{k−1})`,
-    /// with `ê_k` the unit vector to the next point (each point pulled toward
-    /// its neighbours).
-    pub(crate) fn path_forces(&self, i: usize, ft: f64, mut apply: impl FnMut(usize, Vector3<f64>)) {
-        let ids = &self.muscle_anchors[i];
-        let mut prev = Vector3::zeros();
-        for (k, &a) in ids.iter().enumerate() {
-            let next = match ids.get(k + 1) {
-                Some(&b) => (self.anchor_position(b) - self.anchor_position(a)).try_normalize(0.0).unwrap_or_else(Vector3::zeros),
-                None => Vector3::zeros(),
-            };
-            apply(a, ft * (next - prev));
-            prev = next;
-        }
+        if self.muscle_anchors[i].is_empty() { polynomial_length(self.model, i, q) } else { self.ws.paths[i].length }
     }
 }
 
@@ -243,12 +216,22 @@ fn polynomial_length_and_arms(length_at_zero: f64, terms: &[ArmTerm], q: &[f64],
     l
 }
 
-/// Musculotendon lengths of every muscle at generalized coordinates `q` [m].
+/// Musculotendon lengths of every muscle at generalized coordinates `q` [m]
+/// (NaN for every geometric path if one cannot be wrapped: see [`try_muscle_lengths`]).
 pub fn muscle_lengths(model: &Model, q: &[f64]) -> Vec<f64> {
+    try_muscle_lengths(model, q).unwrap_or_else(|_| {
+        (0..model.muscles.len()).map(|i| if model.muscles[i].path_points.is_empty() { polynomial_length(model, i, q) } else { f64::NAN }).collect()
+    })
+}
+
+/// Musculotendon lengths of every muscle at generalized coordinates `q` [m].
+/// Errors: a path point inside a wrap surface ([`DynamicsError::Wrap`]).
+pub fn try_muscle_lengths(model: &Model, q: &[f64]) -> Result<Vec<f64>, DynamicsError> {
     let mut d = Dynamics::new(model);
     let u = vec![0.0; model.n_coords];
     d.fwd_kinematics(q, &u);
-    (0..model.muscles.len()).map(|i| d.path_length(i, q)).collect()
+    d.update_paths(q, &u)?;
+    Ok((0..model.muscles.len()).map(|i| d.path_length(i, q)).collect())
 }
 
 /// Build the ODE state `[q, u, muscle states]` from coordinates, speeds and
@@ -297,6 +280,7 @@ impl<'a> FiberEquilibria<'a> {
         y.extend_from_slice(u);
         // All lengths (and speeds) in one kinematics pass (geometric paths need the frames).
         self.dynamics.fwd_kinematics(q, u);
+        self.dynamics.update_paths(q, u)?;
         for (i, mu) in model.muscles.iter().enumerate() {
             let l_mt = self.dynamics.path_length(i, q);
             let s = match &mu.mtu {
@@ -305,7 +289,7 @@ impl<'a> FiberEquilibria<'a> {
                     let v_mt = if self.dynamics.muscle_anchors[i].is_empty() {
                         polynomial_speed(&self.dynamics.muscle_arms[i], &[], q, u)
                     } else {
-                        self.dynamics.path_speed(i)
+                        self.dynamics.ws.paths[i].speed
                     };
                     os.equilibrium_state(activations[i], l_mt, v_mt).map_err(|source| DynamicsError::Muscle { name: mu.name.clone(), source })?
                 }

@@ -44,7 +44,6 @@ use nalgebra::DMatrix;
 // the integrator's own finite-difference increment (RADAU5's), defined once there.
 use sinew_integrate::{FD_FLOOR, FD_REL};
 
-use crate::anchor::apply_point_force;
 use crate::{limit_force, Dynamics, DynamicsError, Inputs};
 
 /// Relative increment of the central differences of the scalar muscle and joint laws,
@@ -142,9 +141,7 @@ impl Dynamics<'_> {
                     }
                 }
             } else {
-                self.path_forces(i, 1.0, |a, f| {
-                    apply_point_force(self.anchor_frame(a), &self.anchor_deps[a], &self.anchor_position(a), &f, &mut rho);
-                });
+                self.path_generalized_force(i, 1.0, &mut rho);
             }
             // Central differences of the muscle model in l_mt and in each state (one-sided
             // where a neighbour leaves the model's domain, zero where both do), step ε^(1/3)

@@ -57,6 +57,7 @@ mod jacobian;
 pub mod kinematics;
 pub mod linearize;
 mod modes;
+pub mod path;
 mod reactions;
 mod section_loads;
 mod shape_integrals;
@@ -66,7 +67,7 @@ use nalgebra::{DMatrix, DVector};
 use sinew_model::Model;
 use sinew_muscle::MuscleOutputs;
 
-pub use actuation::{initial_state, limit_force, muscle_lengths, musculotendon_length};
+pub use actuation::{initial_state, limit_force, muscle_lengths, musculotendon_length, try_muscle_lengths};
 pub use anchor::{Anchor, anchor_of};
 pub use energy::Energy;
 pub use kinematics::{CustomFrame, FrameKin, KinConsts, StationConsts, section_pose};
@@ -97,6 +98,17 @@ pub enum DynamicsError {
     /// Contact detection failed (a non-finite pose).
     #[error("contact detection: {0}")]
     Contact(String),
+    /// A muscle path cannot wrap over a surface (a path point inside it, or
+    /// in a cylinder quadrant's shadow).
+    #[error("muscle `{muscle}`, wrap surface `{surface}`: {source}")]
+    Wrap {
+        /// Muscle name.
+        muscle: String,
+        /// Wrap surface name.
+        surface: String,
+        /// What went wrong.
+        source: sinew_wrap::WrapError,
+    },
     /// A muscle's state left its domain.
     #[error("muscle `{name}`: {source}")]
     Muscle {
@@ -151,6 +163,8 @@ pub struct Dynamics<'m> {
     anchor_deps: Vec<Vec<usize>>,
     /// Per muscle: the anchors of its path points (empty for polynomial paths).
     muscle_anchors: Vec<Vec<usize>>,
+    /// Per wrap surface: the anchor of its frame's origin.
+    surface_anchors: Vec<usize>,
     /// Per muscle: its polynomial moment arms on joint coordinates.
     muscle_arms: Vec<Vec<ArmTerm>>,
     /// Per muscle: its derived constants ([`sinew_muscle::Musculotendon::constants`];
@@ -188,6 +202,14 @@ impl<'m> Dynamics<'m> {
                 .collect();
             muscle_anchors.push(ids);
         }
+        let surface_anchors = model
+            .wrap_surfaces
+            .iter()
+            .map(|w| {
+                anchors.push(anchor_of(model, w.body, &w.origin.translation.vector));
+                anchors.len() - 1
+            })
+            .collect();
         let anchor_deps = anchors.iter().map(|a| anchor_dependencies(model, &deps, a)).collect();
         let nm = model.muscles.len();
         let ws = Workspace {
@@ -197,6 +219,8 @@ impl<'m> Dynamics<'m> {
             muscle_length: vec![0.0; nm],
             muscle_rates: vec![[0.0; 3]; nm],
             anchor_frames: vec![FrameKin::world(n); anchors.len()],
+            paths: vec![path::CurrentPath::default(); nm],
+            wrap_states: model.muscles.iter().map(|mu| vec![sinew_wrap::WrapState::default(); mu.wraps.len() * mu.path_points.len()]).collect(),
             gen_force: DVector::zeros(n),
             drive_force: Vec::new(),
             contacts: Vec::new(),
@@ -234,7 +258,7 @@ impl<'m> Dynamics<'m> {
             })
             .collect();
         let muscle_arms = (0..nm).map(|i| ArmTerm::of_muscle(model, i)).collect();
-        Dynamics { model, kc: KinConsts::new(model), beams, deps, anchors, anchor_deps, muscle_anchors, muscle_arms, muscle_consts, isotropic_inertia, contact: None, point_assembly: false, ws }
+        Dynamics { model, kc: KinConsts::new(model), beams, deps, anchors, anchor_deps, muscle_anchors, surface_anchors, muscle_arms, muscle_consts, isotropic_inertia, contact: None, point_assembly: false, ws }
     }
 
     /// Stage 4 by Gauss points on every flexible link (`true`), or, the

@@ -66,8 +66,8 @@ impl Dynamics<'_> {
             if self.muscle_anchors[i].is_empty() {
                 continue;
             }
-            self.path_forces(i, self.ws.muscles[i].tendon_force, |a, f| {
-                load(&mut out, &ancestors(self.anchors[a].body), self.anchor_position(a), -f, Vector3::zeros());
+            self.path_loads(i, self.ws.muscles[i].tendon_force, |a, p, f, mo| {
+                load(&mut out, &ancestors(self.anchors[a].body), p, -f, -mo);
             });
         }
         if let Some(set) = &self.contact {

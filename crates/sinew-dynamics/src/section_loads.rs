@@ -205,9 +205,12 @@ impl Dynamics<'_> {
         }
         let station = |a: usize| (self.anchors[a].body == body).then(|| self.anchors[a].station.as_ref().map(|s| s.x)).flatten();
         for i in 0..m.muscles.len() {
-            self.path_forces(i, self.ws.muscles[i].tendon_force, |a, fa| {
+            if self.muscle_anchors[i].is_empty() {
+                continue;
+            }
+            self.path_loads(i, self.ws.muscles[i].tendon_force, |a, p, fa, mo| {
                 if let Some(x) = station(a) {
-                    out.push((x, self.anchor_position(a), -fa, Vector3::zeros()));
+                    out.push((x, p, -fa, -mo));
                 }
             });
         }

@@ -28,6 +28,10 @@ pub struct Workspace {
     /// Frames of the anchors that sit on flexible links (section frames);
     /// anchors on rigid bodies use their body's frame.
     pub anchor_frames: Vec<FrameKin>,
+    /// Per muscle: its geometric path at the last evaluation (empty for a polynomial path).
+    pub paths: Vec<crate::path::CurrentPath>,
+    /// Per muscle, per (wrap, segment start point): the wrap warm starts.
+    pub(crate) wrap_states: Vec<Vec<sinew_wrap::WrapState>>,
     /// Generalized forces of geometric muscle paths and contacts, every speed [N or N m].
     pub gen_force: DVector<f64>,
     /// Generalized force the prescribed motion needs, per driven coordinate

@@ -101,8 +101,25 @@ pub fn check_model(path: &Path) -> anyhow::Result<String> {
             let joints: Vec<&str> = m.moment_arms.iter().map(|(j, _)| model.joints[*j].name.as_str()).collect();
             format!("crosses {}", joints.join(", "))
         } else {
-            let bodies: Vec<&str> = m.path_points.iter().map(|p| model.bodies[p.body].name.as_str()).collect();
-            format!("geometric path through {} ({} points)", bodies.join(" > "), bodies.len())
+            let bodies: Vec<String> = m
+                .path_points
+                .iter()
+                .map(|p| {
+                    let name = &model.bodies[p.body].name;
+                    match (&p.active_when, &p.moving) {
+                        (Some(c), _) => format!("{name} (conditional, [{}, {}])", c.range.0, c.range.1),
+                        (None, Some(_)) => format!("{name} (moving)"),
+                        (None, None) => name.clone(),
+                    }
+                })
+                .collect();
+            let wraps: Vec<String> = m
+                .wraps
+                .iter()
+                .map(|w| format!("{} (points {}-{})", model.wrap_surfaces[w.surface].name, w.range.0 + 1, w.range.1 + 1))
+                .collect();
+            let over = if wraps.is_empty() { String::new() } else { format!(", wrapping over {}", wraps.join(", ")) };
+            format!("geometric path through {} ({} points){over}", bodies.join(" > "), bodies.len())
         };
         let class = m.mtu.opensim().map(|o| format!(" (OpenSim {})", o.class_name())).unwrap_or_default();
         let _ = writeln!(
@@ -113,6 +130,15 @@ pub fn check_model(path: &Path) -> anyhow::Result<String> {
             m.mtu.optimal_fiber_length(),
             m.mtu.tendon_slack_length(),
         );
+    }
+    for w in &model.wrap_surfaces {
+        let shape = match *w.surface.shape() {
+            sinew_wrap::Shape::Cylinder { radius, length } => format!("cylinder r = {radius} m, length {length} m"),
+            sinew_wrap::Shape::Sphere { radius } => format!("sphere r = {radius} m"),
+            sinew_wrap::Shape::Ellipsoid { semi_axes } => format!("ellipsoid semi-axes [{}, {}, {}] m", semi_axes.x, semi_axes.y, semi_axes.z),
+        };
+        let t = w.origin.translation.vector;
+        let _ = writeln!(s, "  wrap surface {} on {}: {shape}, quadrant {}, at [{}, {}, {}] m", w.name, model.bodies[w.body].name, w.surface.quadrant(), t.x, t.y, t.z);
     }
     for p in &model.passive_moments {
         let _ = writeln!(s, "  passive moment (eq. 2.14) on {}", model.joints[p.joint].name);

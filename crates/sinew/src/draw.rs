@@ -392,6 +392,10 @@ pub fn scene(model: &Model, q: &[f64]) -> Scene {
     // `muscle_lengths`, the points are computed here instead (same
     // placement rule, `point_world`).
     let lengths = sinew_dynamics::muscle_lengths(model, q);
+    // Paths with conditional or moving points or wraps: the dynamics' current
+    // path (active points, tangent points and the arc on each surface).
+    let paths_ok = d.fwd_paths(q, &u).is_ok();
+    let poses = d.surface_poses();
     let mut first = 0;
     for (i, mu) in model.muscles.iter().enumerate() {
         if mu.path_points.is_empty() {
@@ -399,6 +403,12 @@ pub fn scene(model: &Model, q: &[f64]) -> Scene {
             continue;
         }
         let k = mu.path_points.len();
+        let special = !mu.wraps.is_empty() || mu.path_points.iter().any(|p| p.moving.is_some() || p.active_when.is_some());
+        if special && paths_ok {
+            first += k;
+            s.muscles.push((mu.name.clone(), d.current_path(i).polyline(model, &poses, 12)));
+            continue;
+        }
         let mut pts: Vec<Vector3<f64>> = (first..first + k).map(|a| d.anchor_position(a)).collect();
         first += k;
         if (polyline_length(&pts) - lengths[i]).abs() > 1e-9 * lengths[i].max(1.0) {
