@@ -3,6 +3,7 @@
 //! `cargo test --release --test suite <module>::` runs one of them.
 
 mod common;
+mod arm26_paths;
 mod arm_shoulder_model;
 mod contact;
 mod custom_joints;

@@ -98,8 +98,8 @@ pub enum DynamicsError {
     /// Contact detection failed (a non-finite pose).
     #[error("contact detection: {0}")]
     Contact(String),
-    /// A muscle path cannot wrap over a surface (a path point inside it, or
-    /// in a cylinder quadrant's shadow).
+    /// A muscle path cannot be wrapped over a surface (a non-finite point, or
+    /// the ellipsoid's geodesic does not converge).
     #[error("muscle `{muscle}`, wrap surface `{surface}`: {source}")]
     Wrap {
         /// Muscle name.

@@ -9,10 +9,20 @@
 //! forces: `dl/dt = Σ_k ∂L_k/∂P·v_P + ∂L_k/∂S·v_S + ∂L_k/∂o·v_o + ∂L_k/∂θ·ω_W`,
 //! and the tension `F_t` loads P, S and the surface's body with `−F_t` times
 //! the same gradients, so `Q_r = −F_t ∂l/∂q_r` exactly.
+//!
+//! Which segment a wrap takes, as OpenSim's `GeometryPath::applyWrapObjects`
+//! for one pass over the PathWrapSet: for each wrap in order, the first
+//! segment between the active points of its range that wraps. Each segment
+//! carries one surface: when a later wrap's segment is already wrapped, the
+//! longer of the two is kept (a lower bound of the path over both; OpenSim
+//! instead wraps the later surface between the earlier one's tangent points
+//! and iterates). The maximum of continuous lengths is continuous, so the
+//! length stays continuous when the surface that takes a segment changes; the
+//! moment arm then jumps.
 
 use nalgebra::Vector3;
 use sinew_model::{Model, PathPoint};
-use sinew_wrap::{GroundWrap, Pose, WrapState};
+use sinew_wrap::{GroundWrap, Pose, WrapError, WrapState};
 
 use crate::anchor::apply_point_force;
 use crate::kinematics::col;
@@ -57,6 +67,10 @@ pub struct CurrentPath {
     pub length: f64,
     /// Lengthening speed [m/s].
     pub speed: f64,
+    /// Wraps (indices into the muscle's `wraps`) not applied to a segment
+    /// because one of its ends is inside the surface or in a cylinder
+    /// quadrant's shadow: that segment stays straight.
+    pub skipped: Vec<usize>,
 }
 
 impl CurrentPath {
@@ -135,6 +149,16 @@ impl Dynamics<'_> {
         &self.ws.paths[i]
     }
 
+    /// Moment arms of muscle `i`'s geometric path at the last evaluation (or
+    /// [`Dynamics::fwd_paths`]), one per generalized coordinate: the path's
+    /// generalized force per newton of tension, `r = Q/F_t = −∂l/∂q` [m, or
+    /// m/m, or m per unit flex coordinate].
+    pub fn path_moment_arms(&self, i: usize) -> Vec<f64> {
+        let mut r = vec![0.0; self.model.n_coords];
+        self.path_generalized_force(i, 1.0, &mut r);
+        r
+    }
+
     /// World pose of every wrap surface (after stage 1).
     pub fn surface_poses(&self) -> Vec<Pose> {
         (0..self.model.wrap_surfaces.len()).map(|s| self.surface_motion(s).0).collect()
@@ -168,7 +192,8 @@ impl Dynamics<'_> {
     }
 
     /// Stage 2a: muscle `i`'s current path at `(q, u)` after stage 1, into the workspace.
-    /// Errors: a path point inside a wrap surface (or in a cylinder quadrant's shadow).
+    /// A segment with an end inside a surface stays straight ([`CurrentPath::skipped`]).
+    /// Errors: a non-finite point or an ellipsoid geodesic that does not converge.
     pub(crate) fn update_path(&mut self, i: usize, q: &[f64], u: &[f64]) -> Result<(), DynamicsError> {
         let m = self.model;
         let mu = &m.muscles[i];
@@ -176,6 +201,7 @@ impl Dynamics<'_> {
         let mut states = std::mem::take(&mut self.ws.wrap_states[i]);
         path.nodes.clear();
         path.segments.clear();
+        path.skipped.clear();
         for (k, pp) in mu.path_points.iter().enumerate() {
             if pp.active_when.as_ref().is_none_or(|c| c.is_active(q, &m.couplers)) {
                 path.nodes.push(self.node(i, k, q, u));
@@ -190,17 +216,23 @@ impl Dynamics<'_> {
             let surface = &m.wrap_surfaces[pw.surface];
             let (pose, _, _) = self.surface_motion(pw.surface);
             for k in s..e {
-                if path.segments[k].is_some() {
-                    continue;
-                }
                 let (p, sp) = (&path.nodes[k], &path.nodes[k + 1]);
                 let state: &mut WrapState = &mut states[w * n_points + p.point];
                 match surface.surface.wrap_ground(&pose, &p.pos, &sp.pos, state) {
                     Ok(g) if g.local.wrapped => {
-                        path.segments[k] = Some(SegmentWrap { wrap: w, surface: pw.surface, ground: g });
+                        // A segment an earlier wrap has taken keeps the longer of the two
+                        // (continuous as either one touches down, see the module docs).
+                        if path.segments[k].is_none_or(|o| g.length() > o.ground.length()) {
+                            path.segments[k] = Some(SegmentWrap { wrap: w, surface: pw.surface, ground: g });
+                        }
                         break;
                     }
                     Ok(_) => {}
+                    // A point inside the solid (or in a cylinder quadrant's shadow): the
+                    // segment stays straight, as OpenSim's `insideRadius` (the length jumps there).
+                    Err(WrapError::Inside { .. } | WrapError::InShadow { .. }) => {
+                        path.skipped.push(w);
+                    }
                     Err(source) => {
                         result = Err(DynamicsError::Wrap { muscle: mu.name.clone(), surface: surface.name.clone(), source });
                         break 'wraps;
