@@ -21,6 +21,7 @@ mod muscle_paths;
 mod opensim_muscle_forward;
 mod paper_equations;
 mod path_features;
+mod path_points_opensim;
 mod quasi_static;
 mod rapier_oracle;
 mod reactions;
