@@ -6,3 +6,4 @@ mod errors;
 mod forearm;
 mod opensim_muscles;
 mod section;
+mod paths;
