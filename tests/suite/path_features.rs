@@ -14,7 +14,10 @@
 //! - a conditional point is in the path exactly on its range (± OpenSim's 1e-5),
 //!   and the path length is then the polyline through the active points;
 //! - a wrapped path's length is continuous as it touches down and lifts off:
-//!   a fine scan's largest step is bounded by `max |dl/dq| Δq`.
+//!   a fine scan's largest step is bounded by `max |dl/dq| Δq`;
+//! - a relaxed, undamped muscle over the cylinder on the bending bone, swinging
+//!   through lift-off and touch-down, conserves the total energy (the path
+//!   force and the reaction do exactly the work `−F_t dl`).
 //!
 //! Finite differences: five-point stencil, h = 1e-4 (rad, or m for
 //! deflections). Truncation ≈ h⁴ l⁽⁵⁾/30 with l⁽⁵⁾ ≲ 1/ρ⁴ for the smallest
@@ -314,4 +317,67 @@ fn wrapped_length_is_continuous_through_touch_down_and_lift_off() {
     assert!(max_step < 0.1 * dq, "largest step {max_step} m over {dq} rad");
     let max_second = lengths.windows(3).map(|w| (w[2] - 2.0 * w[1] + w[0]).abs()).fold(0.0, f64::max);
     assert!(max_second < 1.0 * dq * dq / 0.015 * 0.1 + 1e-12, "largest second difference {max_second} m");
+}
+
+struct Sys<'m> {
+    d: Dynamics<'m>,
+}
+
+impl sinew_integrate::OdeSystem for Sys<'_> {
+    fn dim(&self) -> usize {
+        self.d.model().n_states()
+    }
+    fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), sinew_integrate::RhsError> {
+        self.d.derivatives(y, Inputs { excitations: &[0.0], joint_torques: &[], prescribed: &[] }, dy).map_err(|e| sinew_integrate::RhsError::new(e.to_string()))
+    }
+}
+
+#[test]
+fn relaxed_muscle_over_a_cylinder_on_a_bending_bone_conserves_energy() {
+    // No dissipation: beam damping 0, fiber damping 0, joint limits off,
+    // activation 0 at excitation 0 (passive fiber and tendon only). The path
+    // wraps the elbow cylinder fixed in the flexible link, which bends and
+    // twists: the path force and the cylinder's reaction are conservative only
+    // if they are exactly −F_t ∂l/∂q.
+    let m0 = load(&[("cyl", CYLINDER)]);
+    let n = m0.n_coords;
+    let mut q = vec![0.0; n];
+    q[0] = 0.3;
+    q[1] = 0.9;
+    q[m0.flexible[0].coord_offset] = 0.002;
+    let l0 = length(&m0, &q);
+    // Tendon slack so the passive fiber starts at 1.3 l_o.
+    let yaml = HEAD.to_string() + &muscle("cyl", CYLINDER).replace("tendon_slack_length: 0.05", &format!("tendon_slack_length: {}", l0 - 1.3 * 0.05));
+    let model = sinew_model::load_from_strs(&yaml, Path::new("paths.yaml"), URDF, Path::new("paths.urdf")).unwrap();
+    let mut u = vec![0.0; n];
+    u[1] = -6.0;
+    u[0] = -1.0;
+    let y0 = sinew_dynamics::initial_state(&model, &q, &u, &[0.0]).unwrap();
+    let mut probe = Dynamics::new(&model);
+    let e0 = probe.energy(&y0).unwrap();
+    let times: Vec<f64> = (1..=100).map(|k| 0.2 * k as f64 / 100.0).collect();
+    let mut es = vec![e0];
+    let mut wrapped = 0usize;
+    let mut sys = Sys { d: Dynamics::new(&model) };
+    let tol = sinew_integrate::Tolerances { rtol: 1e-10, atol: 1e-12, max_step: None, initial_step: None };
+    sinew_integrate::integrate(&mut sys, sinew_integrate::Method::Bdf, &tol, 0.0, &y0, &times, |_, y| -> Result<(), String> {
+        es.push(probe.energy(y).map_err(|e| e.to_string())?);
+        let (q, u) = (&y[..n], &y[n..2 * n]);
+        probe.fwd_kinematics(q, u);
+        probe.fwd_paths(q, u).map_err(|e| e.to_string())?;
+        wrapped += usize::from(probe.current_path(0).segments[0].is_some());
+        Ok(())
+    })
+    .expect("integrates");
+    let kmax = es.iter().map(|e| e.kinetic + e.muscle_kinetic).fold(0.0, f64::max);
+    let (tmin, tmax) = es.iter().map(|e| e.tendon + e.fiber).fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(v), b.max(v)));
+    let scale = kmax + (tmax - tmin);
+    let drift = es.iter().map(|e| (e.total() - e0.total()).abs()).fold(0.0, f64::max);
+    println!("cylinder path: wrapped at {wrapped} of 100 samples; scale {scale:.4} J, muscle elastic {tmin:.4}..{tmax:.4} J, drift {drift:.3e} J ({:.2e} relative)", drift / scale);
+    assert!(wrapped > 10 && wrapped < 90, "the path must touch down or lift off during the run: wrapped at {wrapped} of 100 samples");
+    assert!(tmax - tmin > 1e-3 * scale, "the muscle hardly exchanges energy: {tmin}..{tmax} J");
+    // BDF at rtol 1e-10: the integrator's own drift is ~1e-8 relative (the
+    // geometric-path energy test in muscle_paths measures 1.5e-8); a missing
+    // reaction or a wrong partial velocity drifts at the percent level.
+    assert!(drift < 1e-6 * scale, "energy drift {drift:.3e} J out of {scale:.3} J");
 }
