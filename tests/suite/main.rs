@@ -5,6 +5,7 @@
 mod common;
 mod arm26_paths;
 mod arm_shoulder_model;
+mod budget;
 mod contact;
 mod custom_joints;
 mod convergence;
@@ -12,6 +13,7 @@ mod driving;
 mod energy;
 mod evaluation_cache;
 mod feedback;
+mod figures;
 mod flexible_fields;
 mod forearm_claims;
 mod hostile_input;
