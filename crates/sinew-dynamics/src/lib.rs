@@ -37,6 +37,9 @@
 //! - stage 5: `acceleration`, with the Cholesky factor in `cholesky`;
 //! - `anchor`: points fixed in bodies ([`Anchor`]), their frames and the
 //!   generalized force of a point force;
+//! - [`path`]: geometric muscle paths in the current configuration (active
+//!   conditional points, moving points, wrapped segments), their length,
+//!   lengthening speed and loads (stage 2a, run by `fwd_actuation`);
 //! - `workspace`: the [`Workspace`] the stages write, and the evaluation cache;
 //! - after an evaluation: `energy` ([`Energy`]), `reactions`
 //!   ([`Dynamics::joint_reactions`]), `section_loads` (a bone's internal loads by force

@@ -19,6 +19,11 @@
 //! and iterates). The maximum of continuous lengths is continuous, so the
 //! length stays continuous when the surface that takes a segment changes; the
 //! moment arm then jumps.
+//!
+//! The ellipsoid's geodesic is warm-started from the previous evaluation
+//! (`Workspace::wrap_states`): a run is reproducible bit for bit, but an
+//! evaluation at the same state in a fresh [`Dynamics`] may differ in the
+//! last bits (the geodesic is converged to a residual of 1e-13 m either way).
 
 use nalgebra::Vector3;
 use sinew_model::{Model, PathPoint};

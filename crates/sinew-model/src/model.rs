@@ -700,7 +700,8 @@ pub struct Muscle {
     /// Moment arm polynomial per crossed joint (index into `Model::joints`).
     /// `l_mt(q) = length_at_zero − Σ_j ∫_0^{q_j} r_j(φ) dφ`, so `r_j = −∂l_mt/∂q_j`.
     pub moment_arms: Vec<(JointId, MomentArmPolynomial)>,
-    /// A geometric path instead (if non-empty): `l_mt = Σ |p_{k+1} − p_k|`,
+    /// A geometric path instead (if non-empty): `l_mt = Σ |p_{k+1} − p_k|`
+    /// over the active points (segments over a wrap surface measured over it),
     /// and the generalized force on every speed `u_r` is `−F_t ∂l_mt/∂q_r`.
     pub path_points: Vec<PathPoint>,
     /// Wraps of the geometric path over surfaces, in order.

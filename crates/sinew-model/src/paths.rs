@@ -189,7 +189,7 @@ pub(crate) fn compile_points(y: &Ctx<'_>, lp: &FieldPath, points: &[PathPointSpe
                 }
                 let comps = compile_moving(y, &mp, m, cx)?;
                 if let Some(fl) = flex {
-                    check_moving_station(y, &mp, &pt.body, fl, &comps, cx.couplers)?;
+                    check_moving_station(y, &mp, &pt.body, fl, &comps, &q0, cx.couplers)?;
                 }
                 let position = Vector3::from_fn(|i, _| comps[i].eval(&q0, cx.couplers).0);
                 (position, Some(Box::new(comps)))
@@ -219,7 +219,7 @@ fn compile_moving(y: &Ctx<'_>, mp: &FieldPath, m: &MovingPointSpec, cx: &PathCon
 
 /// A moving point on a flexible link keeps its station: the beam axis is a
 /// link-frame axis and that component is constant, in `[0, L]`.
-fn check_moving_station(y: &Ctx<'_>, mp: &FieldPath, link: &str, fl: &FlexibleLink, comps: &[MovingComponent; 3], couplers: &[Coupler]) -> R<()> {
+fn check_moving_station(y: &Ctx<'_>, mp: &FieldPath, link: &str, fl: &FlexibleLink, comps: &[MovingComponent; 3], q0: &[f64], couplers: &[Coupler]) -> R<()> {
     let axis = fl.axis.into_inner();
     let Some(k) = (0..3).find(|&k| (axis[k].abs() - 1.0).abs() < 1e-12) else {
         return Err(y.invalid(
@@ -237,7 +237,7 @@ fn check_moving_station(y: &Ctx<'_>, mp: &FieldPath, link: &str, fl: &FlexibleLi
             "a function of a coordinate",
         ));
     }
-    let s = c.eval(&[], couplers).0 * axis[k];
+    let s = c.eval(q0, couplers).0 * axis[k];
     check_station(y, &mp.key(name), link, fl, s)
 }
 

@@ -131,6 +131,7 @@ fn bad_path_points() {
     // A moving point on the flexible link must keep its station (axis −z: z constant).
     refused("z: { function: { constant: -0.2 } }", "z: { coordinate: elbow, function: { linear: { slope: 0.01, intercept: -0.2 } } }", "", "muscles[0].path.points[2].moving.z", &["a constant component along the beam axis", "found a function of a coordinate"]);
     refused("z: { function: { constant: -0.2 } }", "z: { function: { constant: -0.4 } }", "", "muscles[0].path.points[2].moving.z", &["along the beam axis", "found 0.4 m"]);
+    refused("z: { function: { constant: -0.2 } }", "z: { coordinate: elbow, function: { constant: -0.4 } }", "", "muscles[0].path.points[2].moving.z", &["along the beam axis", "found 0.4 m"]);
     refused("active_when: { coordinate: elbow, range: [0.0, 0.8] } }", "active_when: { coordinate: elbow, range: [0.0, 0.8] }, moving: { x: { function: { constant: 0.1 } } } }", "", "muscles[0].path.points[1].moving", &["not both"]);
 }
 
