@@ -381,3 +381,58 @@ fn relaxed_muscle_over_a_cylinder_on_a_bending_bone_conserves_energy() {
     // reaction or a wrong partial velocity drifts at the percent level.
     assert!(drift < 1e-6 * scale, "energy drift {drift:.3e} J out of {scale:.3} J");
 }
+
+#[test]
+fn hostile_numbers_in_paths_and_surfaces_never_panic() {
+    // Every number of the surfaces and of the wrapped, conditional and moving
+    // paths replaced in turn by a hostile value: the model is refused with an
+    // error, or it loads and its paths evaluate (or return an error) without a
+    // panic, at a bent pose.
+    let mut yaml = HEAD.to_string();
+    for (name, path) in [("cond", CONDITIONAL), ("moving", MOVING), ("two", TWO_WRAPS)] {
+        yaml.push_str(&muscle(name, path));
+    }
+    let start = yaml.find("wrap_surfaces:").unwrap();
+    let spans: Vec<(usize, usize)> = {
+        let b = yaml.as_bytes();
+        let mut out = Vec::new();
+        let mut i = start;
+        while i < b.len() {
+            let num_start = (b[i].is_ascii_digit() || b[i] == b'-') && (i == 0 || matches!(b[i - 1], b' ' | b'[' | b','));
+            if num_start {
+                let mut j = i + 1;
+                while j < b.len() && (b[j].is_ascii_digit() || matches!(b[j], b'.' | b'e' | b'-')) {
+                    j += 1;
+                }
+                if j > i + 1 || b[i].is_ascii_digit() {
+                    out.push((i, j));
+                }
+                i = j;
+            } else {
+                i += 1;
+            }
+        }
+        out
+    };
+    assert!(spans.len() > 60, "{} numbers", spans.len());
+    let (mut refused, mut loaded) = (0usize, 0usize);
+    for &(a, b) in &spans {
+        for bad in [".nan", ".inf", "-1", "0", "1e300", "1e-300"] {
+            let text = format!("{}{bad}{}", &yaml[..a], &yaml[b..]);
+            match sinew_model::load_from_strs(&text, Path::new("paths.yaml"), URDF, Path::new("paths.urdf")) {
+                Err(e) => {
+                    refused += 1;
+                    assert!(e.location().line.is_some(), "no line in {e}");
+                }
+                Ok(m) => {
+                    loaded += 1;
+                    let (q, u) = pose(&m, 0.3, 0.9, 5);
+                    let mut d = Dynamics::new(&m);
+                    d.fwd_kinematics(&q, &u);
+                    let _ = d.fwd_paths(&q, &u);
+                }
+            }
+        }
+    }
+    println!("{} hostile edits: {refused} refused, {loaded} loaded and evaluated", 6 * spans.len());
+}
