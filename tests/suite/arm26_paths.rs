@@ -196,3 +196,25 @@ fn arm26_length_is_continuous_where_opensim_jumps() {
         println!("{mu} over {}: OpenSim has {jumps} length jumps; sinew's largest step / bound = {worst:.3}; {inside} of {} points with a path point inside a surface (straight there, as OpenSim)", scan["coordinate"], qs.len());
     }
 }
+
+#[test]
+fn check_lists_surfaces_and_draw_follows_the_wrapped_path() {
+    let yaml = root().join("tests/fixtures/arm26_mirror/arm26_mirror.yaml");
+    let text = sinew::check::check_model(&yaml).unwrap();
+    for s in ["wrap surface TRI on r_humerus: cylinder r = 0.016 m", "wrap surface BIClonghh on r_humerus: ellipsoid", "quadrant -y", "wrapping over BIClonghh (points 2-3)"] {
+        assert!(text.contains(s), "`sinew check` lacks {s:?}:\n{text}");
+    }
+    // The drawn polyline of TRIlat at elbow 1.8 rad (wrapped over TRI) has the
+    // path's length up to the arc's chords (13 points on a ≤ 90° helix arc of
+    // radius 16 mm: chord deficit ≤ r θ³/(24 n²) ≈ 1e-6 m), and is never longer.
+    let model = arm26();
+    let mut q = vec![0.0; model.n_coords];
+    q[model.coord_index("r_elbow_flex").unwrap()] = 1.8;
+    let scene = sinew::draw::scene(&model, &q);
+    let (_, pts) = scene.muscles.iter().find(|(n, _)| n == "TRIlat").unwrap();
+    let drawn: f64 = pts.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
+    let mut d = Dynamics::new(&model);
+    let (l, _, wrapped) = paths(&mut d, &q)[model.muscle_id("TRIlat").unwrap()].clone();
+    assert!(wrapped, "TRIlat wraps TRI at elbow 1.8");
+    assert!(pts.len() > 4 && drawn <= l + 1e-12 && l - drawn < 1e-5, "drawn {drawn} m vs path {l} m");
+}
