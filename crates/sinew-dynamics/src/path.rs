@@ -279,21 +279,25 @@ impl Dynamics<'_> {
     pub(crate) fn path_loads(&self, i: usize, ft: f64, mut apply: impl FnMut(usize, Vector3<f64>, Vector3<f64>, Vector3<f64>)) {
         let path = &self.ws.paths[i];
         let zero = Vector3::zeros();
-        for (k, seg) in path.segments.iter().enumerate() {
-            let (p, s) = (&path.nodes[k], &path.nodes[k + 1]);
-            match seg {
-                None => {
-                    let e = (s.pos - p.pos).try_normalize(0.0).unwrap_or_else(Vector3::zeros);
-                    apply(p.anchor, p.pos, ft * e, zero);
-                    apply(s.anchor, s.pos, -ft * e, zero);
+        // Each node's pull `F_t (next − prev)`, `next` the unit pull toward the
+        // following segment (`−∂L/∂P` when it wraps), `prev` the one from the
+        // preceding segment (`∂L/∂S`).
+        let mut prev = zero;
+        for (k, n) in path.nodes.iter().enumerate() {
+            let (next, after) = match path.segments.get(k) {
+                None => (zero, zero),
+                Some(None) => {
+                    let e = (path.nodes[k + 1].pos - n.pos).try_normalize(0.0).unwrap_or_else(Vector3::zeros);
+                    (e, e)
                 }
-                Some(w) => {
-                    let [fp, fs, fb, mb] = w.ground.forces(ft);
-                    apply(p.anchor, p.pos, fp, zero);
-                    apply(s.anchor, s.pos, fs, zero);
-                    apply(self.surface_anchors[w.surface], self.surface_motion(w.surface).0.origin, fb, mb);
-                }
-            }
+                Some(Some(w)) => (-w.ground.dl_dp, w.ground.dl_ds),
+            };
+            apply(n.anchor, n.pos, ft * (next - prev), zero);
+            prev = after;
+        }
+        for w in path.segments.iter().flatten() {
+            let [_, _, fb, mb] = w.ground.forces(ft);
+            apply(self.surface_anchors[w.surface], self.surface_motion(w.surface).0.origin, fb, mb);
         }
     }
 
@@ -316,37 +320,20 @@ impl Dynamics<'_> {
         if !m.muscles[i].path_points.iter().any(|p| p.moving.is_some()) {
             return;
         }
-        // The force on each node (sum over its two segments), for the moving points' own motion.
-        for (k, n) in path.nodes.iter().enumerate() {
-            if m.muscles[i].path_points[n.point].moving.is_none() {
-                continue;
-            }
-            let mut f = Vector3::zeros();
-            if k > 0 {
-                f += segment_force_on_end(&path.nodes[k - 1], n, path.segments[k - 1].as_ref(), ft, false);
-            }
-            if k + 1 < path.nodes.len() {
-                f += segment_force_on_end(n, &path.nodes[k + 1], path.segments[k].as_ref(), ft, true);
-            }
-            for (c, e) in &n.moving {
-                if let Some(c) = c {
-                    out[*c] += f.dot(e);
+        // The force on each node, as in `path_loads`, for the moving points' own motion.
+        let mut k = 0;
+        self.path_loads(i, ft, |_, _, f, _| {
+            if let Some(n) = path.nodes.get(k)
+                && m.muscles[i].path_points[n.point].moving.is_some()
+            {
+                for (c, e) in &n.moving {
+                    if let Some(c) = c {
+                        out[*c] += f.dot(e);
+                    }
                 }
             }
-        }
+            k += 1;
+        });
     }
 }
 
-/// The force of a segment P → S at tension `ft` on its start P (`start`) or end S.
-fn segment_force_on_end(p: &PathNode, s: &PathNode, wrap: Option<&SegmentWrap>, ft: f64, start: bool) -> Vector3<f64> {
-    match wrap {
-        None => {
-            let e = (s.pos - p.pos).try_normalize(0.0).unwrap_or_else(Vector3::zeros);
-            if start { ft * e } else { -ft * e }
-        }
-        Some(w) => {
-            let [fp, fs, _, _] = w.ground.forces(ft);
-            if start { fp } else { fs }
-        }
-    }
-}
