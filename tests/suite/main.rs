@@ -3,6 +3,7 @@
 //! `cargo test --release --test suite <module>::` runs one of them.
 
 mod common;
+mod arm26_paths;
 mod arm_shoulder_model;
 mod budget;
 mod contact;
@@ -21,6 +22,8 @@ mod linearized_modes;
 mod muscle_paths;
 mod opensim_muscle_forward;
 mod paper_equations;
+mod path_features;
+mod path_points_opensim;
 mod quasi_static;
 mod rapier_oracle;
 mod reactions;
