@@ -9,3 +9,4 @@ mod hostile;
 mod live;
 mod modes;
 mod section;
+mod sweep;
