@@ -378,10 +378,19 @@ pub fn run_scenario(path: &Path, options: &RunOptions) -> anyhow::Result<RunRepo
 /// Load a scenario and the model it names, with the scenario's gravity override applied.
 pub fn load(path: &Path) -> anyhow::Result<(Scenario, Model)> {
     let scenario = sinew_scenario::load(path)?;
-    let mut model = sinew_model::load(&scenario.model_path).with_context(|| {
-        let line = scenario.locate("model").map(|l| format!(":{l}")).unwrap_or_default();
-        format!("{}{line}: model: the model this scenario names could not be loaded", path.display())
-    })?;
+    let model = sinew_model::load(&scenario.model_path).with_context(|| model_context(path, &scenario))?;
+    let model = apply_scenario(path, &scenario, model)?;
+    Ok((scenario, model))
+}
+
+/// The context of an error in the model a scenario (read from `path`) names.
+pub fn model_context(path: &Path, scenario: &Scenario) -> String {
+    let line = scenario.locate("model").map(|l| format!(":{l}")).unwrap_or_default();
+    format!("{}{line}: model: the model this scenario names could not be loaded", path.display())
+}
+
+/// What a scenario changes in its model: the gravity override and the payloads.
+pub fn apply_scenario(path: &Path, scenario: &Scenario, mut model: Model) -> anyhow::Result<Model> {
     if let Some(g) = scenario.gravity {
         model.gravity = nalgebra::Vector3::from(g);
     }
@@ -394,7 +403,7 @@ pub fn load(path: &Path) -> anyhow::Result<(Scenario, Model)> {
         };
         add_payload(&mut model.bodies[b], p);
     }
-    Ok((scenario, model))
+    Ok(model)
 }
 
 /// Combine a payload with a body's mass properties: total mass, mass-weighted
