@@ -259,19 +259,24 @@ impl Subscription {
         serde_json::to_string(self.run.description()).map_err(|e| SinewError::new_err(e.to_string()))
     }
 
-    /// The next sample `(seq, time, values)` (the row, then on profile
-    /// samples the profiles), or `None` once the run has ended. Waits in
-    /// steps of 20 ms, running Python's signal handlers between them.
+    /// The next sample `(seq, time, has_profiles, values)` (the row, then on
+    /// profile samples the profiles), or `None` once the run has ended.
+    /// Polls every millisecond, with the GIL released between polls (a run
+    /// in this process needs it to check for Ctrl-C) and Python's signal
+    /// handlers run between them.
     fn next_sample(&mut self, py: Python<'_>) -> PyResult<Option<(u64, f64, bool, F64Buffer)>> {
         loop {
-            match self.run.next_event(Duration::from_millis(20)).map_err(|e| SinewError::new_err(e.to_string()))? {
+            match self.run.next_event(Duration::ZERO).map_err(|e| SinewError::new_err(e.to_string()))? {
                 sinew_live::Event::Sample(s) => {
                     let (seq, t, profiles) = (s.seq(), s.time(), s.has_profiles());
                     return Ok(Some((seq, t, profiles, F64Buffer::new(s.values().to_vec()))));
                 }
                 sinew_live::Event::Ended(_) => return Ok(None),
                 sinew_live::Event::Timeout if self.run.outcome().is_some() => return Ok(None),
-                sinew_live::Event::Timeout => py.check_signals()?,
+                sinew_live::Event::Timeout => {
+                    py.check_signals()?;
+                    py.detach(|| std::thread::sleep(Duration::from_millis(1)));
+                }
             }
         }
     }

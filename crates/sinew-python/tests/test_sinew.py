@@ -149,7 +149,7 @@ def test_bad_override_names_key_and_choices(root, tmp_path):
     # A value of the wrong type gets the model loader's own message (field, expected, found).
     with pytest.raises(sinew.InputError, match="max_isometric_force"):
         sinew.run(scen, {"model.muscles.biceps.max_isometric_force": "strong"}, out=tmp_path / "o2")
-    with pytest.raises(sinew.InputError, match="model. or .scenario."):
+    with pytest.raises(sinew.InputError, match="starting with `model.` or `scenario.`"):
         sinew.run(scen, {"duration": 1.0}, out=tmp_path / "o3")
     # Nothing was run: no output directory.
     assert not (tmp_path / "o1").exists()

@@ -30,12 +30,12 @@ class Sample:
         row: the row, a view of ``values``.
     """
 
-    def __init__(self, seq: int, time: float, has_profiles: bool, values: Any, subscription: "Subscription"):
+    def __init__(self, seq: int, time: float, has_profiles: bool, values: Any, subscription: "_Schema"):
         self.seq = seq
         self.time = time
         self.values = np.frombuffer(values, dtype=np.float64)
         self._sub = subscription
-        self.row = values[: len(subscription.columns)]
+        self.row = self.values[: len(subscription.columns)]
         self.has_profiles = has_profiles
 
     def __getitem__(self, column: str) -> float:
@@ -57,8 +57,33 @@ class Sample:
         return f"Sample(seq={self.seq}, time={self.time}{', profiles' if self.has_profiles else ''})"
 
 
+class _Schema:
+    """What a sample's values mean (from the run's description); samples keep
+    this, not the subscription, which belongs to the thread that opened it."""
+
+    def __init__(self, run_id: str, description: Dict[str, Any]):
+        self.run_id = run_id
+        layout = description["layout"]
+        self.columns: List[str] = layout["header"]
+        self.units: List[str] = layout["units"]
+        self.links: List[str] = [l["name"] for l in layout["links"]]
+        self.profile_fields: Dict[str, List[str]] = {
+            l["name"]: (l.get("profile_fields") or ["strain"]) for l in layout["links"]
+        }
+        self.channels: Dict[str, Dict[str, Any]] = {c["name"]: c for c in description["channels"]}
+        self._index = {c: i for i, c in enumerate(self.columns)}
+
+    def column_index(self, column: str) -> int:
+        """Position of a column in the row (KeyError if unknown)."""
+        try:
+            return self._index[column]
+        except KeyError:
+            raise KeyError(f"no column `{column}` in run `{self.run_id}`") from None
+
+
 class Subscription:
     """An open live run; iterate it for its :class:`Sample` s until the run ends.
+    Use it on the thread that opened it.
 
     Attributes:
         run_id: the run id.
@@ -72,29 +97,22 @@ class Subscription:
         self._sub = _sinew.Subscription(run_id, wait)
         self.run_id = run_id
         self.description: Dict[str, Any] = json.loads(self._sub.description_json())
-        layout = self.description["layout"]
-        self.columns: List[str] = layout["header"]
-        self.units: List[str] = layout["units"]
-        self.links: List[str] = [l["name"] for l in layout["links"]]
-        self.profile_fields: Dict[str, List[str]] = {
-            l["name"]: (l.get("profile_fields") or ["strain"]) for l in layout["links"]
-        }
-        self.channels: Dict[str, Dict[str, Any]] = {c["name"]: c for c in self.description["channels"]}
-        self._index = {c: i for i, c in enumerate(self.columns)}
+        self._schema = _Schema(run_id, self.description)
+        self.columns = self._schema.columns
+        self.units = self._schema.units
+        self.links = self._schema.links
+        self.profile_fields = self._schema.profile_fields
 
     def column_index(self, column: str) -> int:
         """Position of a column in the row (KeyError if unknown)."""
-        try:
-            return self._index[column]
-        except KeyError:
-            raise KeyError(f"no column `{column}` in run `{self.run_id}`") from None
+        return self._schema.column_index(column)
 
     def __iter__(self) -> Iterator[Sample]:
         while True:
             s = self._sub.next_sample()
             if s is None:
                 return
-            yield Sample(*s, subscription=self)
+            yield Sample(*s, subscription=self._schema)
 
     @property
     def outcome(self) -> Optional[Dict[str, Any]]:
