@@ -226,6 +226,34 @@ fn to_python(py: Python<'_>, outcome: Outcome) -> PyResult<Bound<'_, PyDict>> {
     Ok(d)
 }
 
+/// Runs the parameter study at `study` (`docs/studies.md`, as `sinew sweep`)
+/// into `out` with `jobs` worker threads; returns the study folder and the
+/// summary `sinew sweep` prints. The GIL is released; the runs cannot be
+/// interrupted from Python (a second `sweep` resumes: completed runs are reused).
+#[pyfunction]
+#[pyo3(signature = (study, out = None, jobs = None, keep_outputs = false))]
+fn sweep(py: Python<'_>, study: PathBuf, out: Option<PathBuf>, jobs: Option<usize>, keep_outputs: bool) -> PyResult<(PathBuf, String)> {
+    guarded(|| {
+        py.detach(|| {
+            let out = out.unwrap_or_else(|| sinew::sweep::default_out_dir(&study));
+            let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+            let options = sinew::sweep::SweepOptions { out_dir: out.clone(), jobs: jobs.unwrap_or(cores).max(1), keep_outputs, progress: false, shard: None };
+            sinew::sweep::run_study(&study, &options).map(|o| (out, o.describe()))
+        })
+        .map_err(|e| SinewError::new_err(chain(&e)))
+    })
+}
+
+/// Checks the table of the study folder `dir` (`runs.csv`, with its
+/// manifest `study.json`) and returns its path and the number of rows.
+#[pyfunction]
+fn study_table(py: Python<'_>, dir: PathBuf) -> PyResult<(PathBuf, usize)> {
+    guarded(|| {
+        py.detach(|| sinew::sweep::read_table(&dir).map(|t| (dir.join(sinew_study::CSV_FILE), t.rows.len())))
+            .map_err(|e| InputError::new_err(chain(&e)))
+    })
+}
+
 /// A subscription to a live run (`sinew-live`'s client), polled from Python.
 #[pyclass(unsendable)]
 struct Subscription {
@@ -306,6 +334,8 @@ fn _sinew(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("IntegrationError", m.py().get_type::<IntegrationError>())?;
     m.add_function(wrap_pyfunction!(load_model, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(study_table, m)?)?;
     m.add_class::<Subscription>()?;
     m.add_class::<F64Buffer>()?;
     Ok(())

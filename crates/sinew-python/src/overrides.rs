@@ -3,12 +3,14 @@
 //!
 //! An override replaces (or adds) one entry of the YAML document before it is
 //! parsed and checked, so an overridden value gets exactly the checks and
-//! error messages of a value written in the file. A path segment indexes a
-//! mapping by key, or a list by position (`excitations.0`) or by the `name`,
-//! `link`, `joint` or `body` of its entry (`muscles.biceps`,
-//! `flexible_links.forearm`). Without overrides for a file, the file's own
-//! text is parsed (error lines are the file's lines); with them, the
-//! overridden document is re-serialized and lines in errors refer to it.
+//! error messages of a value written in the file. A number is set by the
+//! parameter paths of `sinew sweep` ([`sinew_study::overrides::ParamPath`]:
+//! a list entered by the `name`, `link` or `joint` of an entry or by index,
+//! an integer kept an integer); any other value (a string, a list, a
+//! mapping such as a whole `integrator` block) by [`set_path`], which walks
+//! the same paths. Without overrides for a file, the file's own text is
+//! parsed (error lines are the file's lines); with them, the overridden
+//! document is re-serialized and lines in errors refer to it.
 
 use std::path::{Path, PathBuf};
 
@@ -39,6 +41,16 @@ pub enum OverrideError {
         /// What is there.
         found: String,
     },
+    /// A number's path, as `sinew sweep` words it.
+    #[error("override `{key}`: {file}: expected {expected}")]
+    Sweep {
+        /// The override key.
+        key: String,
+        /// The YAML file the path goes into.
+        file: String,
+        /// What the path should be (and what was found).
+        expected: String,
+    },
     /// The file could not be read or parsed as YAML.
     #[error("{file}: {message}")]
     File {
@@ -49,8 +61,23 @@ pub enum OverrideError {
     },
 }
 
-/// The fields an entry of a list is known by, in the order they are tried.
-const NAME_FIELDS: [&str; 4] = ["name", "link", "joint", "body"];
+/// The fields an entry of a list is known by, in the order they are tried (as `sinew sweep`).
+const NAME_FIELDS: [&str; 3] = sinew_study::overrides::ENTRY_KEYS;
+
+/// Sets override `key` (`model.…` or `scenario.…`; `path` is the part after
+/// the prefix) in `doc`: numbers through `sinew sweep`'s [`ParamPath`], other
+/// values through [`set_path`].
+///
+/// [`ParamPath`]: sinew_study::overrides::ParamPath
+fn set(doc: &mut Value, key: &str, path: &str, value: Value, file: &str) -> Result<(), OverrideError> {
+    match value.as_f64() {
+        Some(x) if value.is_number() => {
+            let p = sinew_study::overrides::ParamPath::parse(key).map_err(|expected| OverrideError::Sweep { key: key.into(), file: file.into(), expected })?;
+            p.set(doc, x).map_err(|expected| OverrideError::Sweep { key: key.into(), file: file.into(), expected })
+        }
+        _ => set_path(doc, path, value, key, file),
+    }
+}
 
 /// Sets `path` (dotted segments) in `doc` to `value`; `key` and `file` are for errors.
 pub fn set_path(doc: &mut Value, path: &str, value: Value, key: &str, file: &str) -> Result<(), OverrideError> {
@@ -141,7 +168,7 @@ fn apply(text: &str, file: &Path, paths: &[(String, String, Value)]) -> Result<S
     let name = file.display().to_string();
     let mut doc: Value = serde_yaml::from_str(text).map_err(|e| OverrideError::File { file: name.clone(), message: e.to_string() })?;
     for (key, path, value) in paths {
-        set_path(&mut doc, path, value.clone(), key, &name)?;
+        set(&mut doc, key, path, value.clone(), &name)?;
     }
     serde_yaml::to_string(&doc).map_err(|e| OverrideError::File { file: name, message: e.to_string() })
 }
@@ -172,8 +199,12 @@ pub fn load_with_overrides(path: &Path, overrides: &[(String, Value)]) -> anyhow
     } else {
         load_model_overridden(&scenario.model_path, &model_paths)
     };
-    let model = model.map_err(|e| e.context(sinew::run::model_context(path, &scenario)))?;
-    let model = sinew::run::apply_scenario(path, &scenario, model)?;
+    // The context `sinew::run::load` gives a model error.
+    let mut model = model.map_err(|e| {
+        let line = scenario.locate("model").map(|l| format!(":{l}")).unwrap_or_default();
+        e.context(format!("{}{line}: model: the model this scenario names could not be loaded", path.display()))
+    })?;
+    sinew::run::apply_scenario(path, &scenario, &mut model)?;
     Ok((scenario, model))
 }
 

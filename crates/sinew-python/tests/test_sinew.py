@@ -143,9 +143,10 @@ def test_bad_scenario_path_same_message_as_cli(tmp_path, sinew_bin):
 
 def test_bad_override_names_key_and_choices(root, tmp_path):
     scen = root / "scenarios/forearm_active.yaml"
-    with pytest.raises(sinew.InputError, match=r"model\.muscles\.nosuch.*biceps") as e:
+    with pytest.raises(sinew.InputError, match=r"model\.muscles\.nosuch\.max_isometric_force") as e:
         sinew.run(scen, {"model.muscles.nosuch.max_isometric_force": 1.0}, out=tmp_path / "o1")
-    assert "nosuch" in str(e.value)
+    # The choices are named (the muscles of the forearm model).
+    assert "`nosuch`" in str(e.value) and "biceps, brachialis, triceps" in str(e.value)
     # A value of the wrong type gets the model loader's own message (field, expected, found).
     with pytest.raises(sinew.InputError, match="max_isometric_force"):
         sinew.run(scen, {"model.muscles.biceps.max_isometric_force": "strong"}, out=tmp_path / "o2")

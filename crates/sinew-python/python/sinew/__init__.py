@@ -18,6 +18,7 @@ line prints.
 from ._sinew import InputError, IntegrationError, SinewError
 from ._model import Model
 from ._result import Result, StrainProfiles, run
+from ._study import read_study, sweep
 from . import live
 
 __all__ = [
@@ -25,6 +26,8 @@ __all__ = [
     "Result",
     "StrainProfiles",
     "run",
+    "sweep",
+    "read_study",
     "live",
     "SinewError",
     "InputError",
