@@ -112,6 +112,7 @@ fn run_detached(
     out: Option<PathBuf>,
     publish: bool,
     run_id: Option<String>,
+    wait_for_consumers: usize,
     plots: bool,
     force: bool,
 ) -> Result<Outcome, (bool, anyhow::Error, Option<PyErr>)> {
@@ -136,7 +137,8 @@ fn run_detached(
         if let Some(id) = &run_id {
             sinew_live::protocol::validate_run_id(id).map_err(|e| input(anyhow::anyhow!("run_id: {e}")))?;
         }
-        let live = sinew::live::LiveOptions { run_id, wait_for_consumers: 0, wait_timeout: Duration::ZERO };
+        // As `sinew run --wait-for-consumers N`: at most 10 s.
+        let live = sinew::live::LiveOptions { run_id, wait_for_consumers, wait_timeout: Duration::from_secs(10) };
         let sink = sinew::live::LiveSink::new(scenario_path, &scenario, &model, live);
         Some(Forward::new(sink, scenario.publish_interval, scenario.output_interval))
     } else {
@@ -167,7 +169,7 @@ fn run_detached(
 /// dotted path → value) into `out`, and returns what it computed as a dict of
 /// NumPy arrays and JSON texts (see `sinew.run` for the Python interface).
 #[pyfunction]
-#[pyo3(signature = (scenario, overrides_json = "{}", out = None, publish = false, run_id = None, plots = true, force = false))]
+#[pyo3(signature = (scenario, overrides_json = "{}", out = None, publish = false, run_id = None, wait_for_consumers = 0, plots = true, force = false))]
 #[allow(clippy::too_many_arguments)]
 fn run<'py>(
     py: Python<'py>,
@@ -176,12 +178,13 @@ fn run<'py>(
     out: Option<PathBuf>,
     publish: bool,
     run_id: Option<String>,
+    wait_for_consumers: usize,
     plots: bool,
     force: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let overrides = parse_overrides(overrides_json)?;
     let outcome = guarded(|| {
-        py.detach(|| run_detached(&scenario, &overrides, out, publish, run_id, plots, force)).map_err(|(input, e, interrupt)| {
+        py.detach(|| run_detached(&scenario, &overrides, out, publish, run_id, wait_for_consumers, plots, force)).map_err(|(input, e, interrupt)| {
             match interrupt {
                 Some(py_err) => py_err,
                 None if input => InputError::new_err(chain(&e)),

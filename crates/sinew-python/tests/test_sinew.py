@@ -244,24 +244,54 @@ def test_python_run_publishes_live(root, tmp_path, monkeypatch):
 
     t = threading.Thread(target=consume)
     t.start()
-    time.sleep(0.3)  # the subscriber waits for the run to appear; the run does not wait for it
     res = sinew.run(
         root / "scenarios/forearm_active.yaml",
         {"scenario.duration": 0.3, "scenario.publish_interval": 0.01},
         out=tmp_path / "pub",
         publish=True,
         run_id=run_id,
+        wait_for_consumers=1,
         plots=False,
     )
     t.join(timeout=30)
     assert res.run_id == run_id
     assert got["outcome"]["status"] == "completed"
     times = [s.time for s in got["samples"]]
-    # publish_interval 0.01 s over 0.3 s: the samples at k·0.01 s, k = 0..30,
-    # unless this subscriber joined after the first ones.
+    # publish_interval 0.01 s over 0.3 s: the rows at k·0.01 s, k = 0..30
+    # (the run waited for this subscriber, so it gets every one).
+    assert times == [res.time[10 * k] for k in range(31)]
     assert times[-1] == 0.3
-    assert len(times) <= 31 and len(times) >= 20
     for s in got["samples"]:
         k = int(round(s.time / 0.001))
         assert res.time[k] == s.time
         assert np.array_equal(s.row, np.array([res[c][k] for c in res.columns]))
+
+
+# ---------------------------------------------------------------- sweep
+
+
+def test_sweep_table_matches_single_runs(root, tmp_path):
+    pytest.importorskip("pandas")
+    study = root / "tests/fixtures/studies/forearm_short_study.yaml"
+    table = sinew.sweep(study, jobs=2, out=tmp_path / "study")
+    force, modulus = "model.muscles.biceps.max_isometric_force", "model.flexible_links.forearm.youngs_modulus"
+    # 4 biceps factors × 2 Young's moduli (the study file), all completed.
+    assert len(table) == 8 and (table["status"] == "completed").all()
+    assert sorted(set(table[force])) == sorted(624.3 * f for f in [0.7, 0.9, 1.1, 1.3])
+    # A stronger biceps pulls harder: the peak tendon force grows with F_max at either modulus.
+    for _, group in table.groupby(modulus):
+        g = group.sort_values(force)
+        assert g["biceps.tendon_force"].is_monotonic_increasing
+    # One row again through sinew.run's overrides: the same peak, bit for bit.
+    row = table.iloc[5]
+    single = sinew.run(
+        root / "tests/fixtures/studies/forearm_short.yaml",
+        {force: float(row[force]), modulus: float(row[modulus])},
+        out=tmp_path / "single",
+        plots=False,
+    )
+    peak = next(p for p in single.summary["peak_tendon_strain"] if p["muscle"] == "biceps")
+    assert peak["force"] == row["biceps.tendon_force"]
+    assert sinew.read_study(tmp_path / "study").equals(table)
+    with pytest.raises(sinew.InputError):
+        sinew.read_study(tmp_path / "not_a_study")

@@ -117,6 +117,7 @@ def run(
     *,
     publish: bool = False,
     run_id: Optional[str] = None,
+    wait_for_consumers: int = 0,
     plots: bool = True,
     force: bool = False,
 ) -> Result:
@@ -135,6 +136,8 @@ def run(
         publish: also publish live over shared memory (``docs/live.md``),
             as ``sinew run`` does by default.
         run_id: the live run id (with ``publish``; default ``<stem>-<pid>-<ms>``).
+        wait_for_consumers: with ``publish``, wait (at most 10 s) until this
+            many live consumers subscribed before the first sample.
         plots: write the PNG figures, as the CLI does unless ``--no-plots``.
         force: run even if the output would exceed 1 GiB (``--force``).
 
@@ -154,6 +157,7 @@ def run(
         None if out is None else os.fspath(out),
         publish,
         run_id,
+        wait_for_consumers,
         plots,
         force,
     )

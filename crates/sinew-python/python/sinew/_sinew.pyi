@@ -20,6 +20,7 @@ def run(
     out: Optional[str] = None,
     publish: bool = False,
     run_id: Optional[str] = None,
+    wait_for_consumers: int = 0,
     plots: bool = True,
     force: bool = False,
 ) -> Dict[str, Any]: ...
