@@ -12,6 +12,7 @@ BENCHMARKS.md for the load a figure was taken under.
 
 import argparse
 import os
+import resource
 import statistics
 import subprocess
 import tempfile
@@ -26,20 +27,23 @@ def main():
     p.add_argument("--scenario", default="scenarios/forearm_active.yaml")
     p.add_argument("--repeats", type=int, default=5)
     args = p.parse_args()
-    cli, py, cpu = [], [], []
+    cli, py, cpu, cli_cpu = [], [], [], []
     with tempfile.TemporaryDirectory() as tmp:
         for _ in range(args.repeats):
-            t = time.perf_counter()
-            subprocess.run([args.bin, "run", args.scenario, "--out", f"{tmp}/cli", "--quiet", "--no-publish"], check=True)
+            t, r = time.perf_counter(), resource.getrusage(resource.RUSAGE_CHILDREN)
+            subprocess.run([args.bin, "run", args.scenario, "--out", f"{tmp}/cli", "--quiet", "--no-publish"], check=True, stdout=subprocess.DEVNULL)
             cli.append(time.perf_counter() - t)
+            r2 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cli_cpu.append(r2.ru_utime + r2.ru_stime - r.ru_utime - r.ru_stime)
             t, c = time.perf_counter(), time.process_time()
             sinew.run(args.scenario, out=f"{tmp}/py")
             py.append(time.perf_counter() - t)
             cpu.append(time.process_time() - c)
     m_cli, m_py = statistics.median(cli), statistics.median(py)
-    print(f"sinew run (command): median {m_cli:.3f} s wall over {args.repeats}: {', '.join(f'{x:.3f}' for x in cli)}")
+    print(f"sinew run (command): median {m_cli:.3f} s wall, {statistics.median(cli_cpu):.3f} s CPU over {args.repeats}: {', '.join(f'{x:.3f}' for x in cli)}")
     print(f"sinew.run (Python):  median {m_py:.3f} s wall, {statistics.median(cpu):.3f} s CPU: {', '.join(f'{x:.3f}' for x in py)}")
-    print(f"overhead of sinew.run over the command: {100 * (m_py / m_cli - 1):+.1f} %")
+    print(f"overhead of sinew.run over the command: {100 * (m_py / m_cli - 1):+.1f} % wall, "
+          f"{100 * (statistics.median(cpu) / statistics.median(cli_cpu) - 1):+.1f} % CPU")
 
 
 if __name__ == "__main__":
