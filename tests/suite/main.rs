@@ -17,6 +17,7 @@ mod hostile_input;
 mod joint_limits;
 mod linearized_modes;
 mod muscle_paths;
+mod opensim_import;
 mod opensim_muscle_forward;
 mod paper_equations;
 mod quasi_static;

@@ -42,6 +42,39 @@ pub struct ModelSpec {
     /// (OpenSim's CoordinateCouplerConstraint). Default: none.
     #[serde(default)]
     pub coupled_coordinates: Vec<CoupledCoordinateSpec>,
+    /// Provenance of a model made by `sinew import`: the OpenSim file and what
+    /// of it was left out or approximated. Informative (`sinew check` prints it). Optional.
+    #[serde(default)]
+    pub import: Option<ImportSpec>,
+}
+
+/// `import:` of an imported model: where it came from and what did not carry over.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImportSpec {
+    /// The `.osim` file it was imported from (beside the YAML).
+    pub source: String,
+    /// Elements of the `.osim` file not in the model. Default: none.
+    #[serde(default)]
+    pub left_out: Vec<ImportItemSpec>,
+    /// Elements in the model, but not exactly as OpenSim computes them. Default: none.
+    #[serde(default)]
+    pub approximated: Vec<ImportItemSpec>,
+}
+
+/// One element of the `.osim` file in an [`ImportSpec`] list.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImportItemSpec {
+    /// OpenSim class or property, e.g. `HuntCrossleyForce`.
+    pub element: String,
+    /// Its name (may be empty).
+    #[serde(default)]
+    pub name: String,
+    /// 1-based line in the `.osim` file.
+    pub line: u32,
+    /// Why it was left out, or how it was approximated.
+    pub reason: String,
 }
 
 /// A custom joint: a URDF joint of type `fixed` whose `<origin>` is the

@@ -117,5 +117,23 @@ pub fn check_model(path: &Path) -> anyhow::Result<String> {
     for p in &model.passive_moments {
         let _ = writeln!(s, "  passive moment (eq. 2.14) on {}", model.joints[p.joint].name);
     }
+    import_lists(path, &mut s);
     Ok(s)
+}
+
+/// An imported model's `import:` lists (what `sinew import` left out or approximated).
+fn import_lists(path: &Path, s: &mut String) {
+    let Ok(text) = std::fs::read_to_string(path) else { return };
+    let Ok(spec) = sinew_model::parse_spec(&text, path) else { return };
+    let Some(imp) = spec.import else { return };
+    let _ = writeln!(
+        s,
+        "  imported from {}: {} element(s) left out, {} approximated (README.md beside the model says how)",
+        imp.source,
+        imp.left_out.len(),
+        imp.approximated.len()
+    );
+    for e in &imp.left_out {
+        let _ = writeln!(s, "    left out: {} `{}` (line {}): {}", e.element, e.name, e.line, e.reason);
+    }
 }

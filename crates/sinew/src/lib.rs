@@ -1,6 +1,6 @@
 //! The sinew runner: scenario execution, model checking, drawing, benchmarking
 //! and modal analysis behind the `sinew` command (`run`, `check`, `draw`,
-//! `bench`, `modes`, `section`), and the file and figure writing that the live recorder
+//! `bench`, `modes`, `section`, `import`), and the file and figure writing that the live recorder
 //! `sinew-record` shares (`src/bin/` holds it and `sinew-strain-monitor`). The
 //! library form lets the workspace tests drive exactly what the command does.
 
@@ -13,6 +13,7 @@ pub mod energy;
 pub mod events;
 pub mod figures;
 pub mod guard;
+pub mod import;
 pub mod files;
 pub mod live;
 pub mod modes;

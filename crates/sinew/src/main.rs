@@ -104,6 +104,8 @@ enum Command {
     },
     /// Section properties along a bone from its surface mesh (area, I, J, principal axes, surface points).
     Section(sinew::section::SectionArgs),
+    /// Translate an OpenSim model (.osim) into a sinew model directory (URDF, YAML, README).
+    Import(sinew::import::ImportArgs),
 }
 
 /// Print to stdout; a closed pipe (`sinew … | head`) is not an error worth a panic.
@@ -186,5 +188,6 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
             sinew::modes::modes_command(&model, scenario.as_deref(), free, json).map(|text| say(&text))
         }
         Command::Section(args) => sinew::section::section_command(&args).map(|text| say(&text)),
+        Command::Import(args) => sinew::import::import_command(&args).map(|text| say(&text)),
     }
 }
