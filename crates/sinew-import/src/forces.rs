@@ -87,3 +87,57 @@ pub(crate) fn unread(tx: &mut Tx<'_>) {
         }
     }
 }
+
+/// README notes for a scenario's `environment`: each half space as a sinew
+/// plane at the model's default pose, and the Hunt–Crossley parameters.
+pub(crate) fn contact_notes(tx: &Tx<'_>) -> String {
+    let m = tx.m;
+    let halves: Vec<&sinew_osim::ContactGeometry> = m.contact_geometry.iter().filter(|g| g.shape == ContactShape::HalfSpace).collect();
+    if halves.is_empty() {
+        return String::new();
+    }
+    let mut s = String::from(
+        "\n## Contact, for a scenario's `environment`\n\n\
+         An OpenSim ContactHalfSpace is solid on the +x side of its frame; a sinew `plane` is solid below its local z. \
+         At the model's default coordinates each half space is this plane in ground (the world frame):\n\n",
+    );
+    let state = sinew_osim::Kinematics::new(m).ok().and_then(|k| k.evaluate(&k.default_q_coupled()).ok());
+    for g in halves {
+        let Ok(placed) = place(m, g.frame.frame) else { continue };
+        let base = state.as_ref().map_or_else(sinew_osim::Transform::identity, |st| st.base_pose(placed.body));
+        let loc = g.location.unwrap_or_else(nalgebra::Vector3::zeros);
+        let r_local = crate::frames::body_fixed_xyz(&g.orientation.map_or([0.0; 3], |o| [o.x, o.y, o.z]));
+        let r_body = placed.iso.rotation.to_rotation_matrix() * r_local;
+        let p_body = placed.iso * nalgebra::Point3::from(loc);
+        let p = base.apply(&p_body.coords);
+        let normal = base.r * (r_body * -nalgebra::Vector3::x());
+        let rot = nalgebra::Rotation3::rotation_between(&nalgebra::Vector3::z(), &normal).unwrap_or_else(|| nalgebra::Rotation3::from_axis_angle(&nalgebra::Vector3::x_axis(), std::f64::consts::PI));
+        let rpy = crate::frames::rpy(&rot);
+        s += &format!(
+            "- `{}` on `{}`: `{{ name: {}, shape: {{ type: plane }}, position: [{:.6}, {:.6}, {:.6}], rpy: [{:.6}, {:.6}, {:.6}] }}` (outward normal [{:.4}, {:.4}, {:.4}]{})\n",
+            g.name, tx.link(placed.body), g.name, p.x, p.y, p.z, rpy[0], rpy[1], rpy[2], normal.x, normal.y, normal.z,
+            if placed.body.is_some() { "; its body moves in OpenSim, the plane is static in sinew" } else { "" }
+        );
+    }
+    for f in &m.forces {
+        if let Force::HuntCrossley(h) = f {
+            for cp in &h.contact_parameters {
+                s += &format!(
+                    "- HuntCrossleyForce `{}` ({}): OpenSim's stiffness E = {} N/m^2 per geometry, dissipation {} s/m, friction {}/{}/{} (static/dynamic/viscous), transition velocity {} m/s. \
+                     With the same E on both geometries Simbody (`HuntCrossleyForce.h`) combines them to E/2^(3/2) and applies f = (4/3) E_eff sqrt(R) x^(3/2) (1 + 3/2 c v), \
+                     so sinew's `contact: {{ stiffness: (4/3) (E/2^1.5) sqrt(R), exponent: 1.5, dissipation: {} }}` for a sphere of radius R.\n",
+                    h.name,
+                    cp.geometry.as_deref().unwrap_or(&[]).join(", "),
+                    cp.stiffness.map_or("?".into(), num),
+                    cp.dissipation.map_or("?".into(), num),
+                    cp.static_friction.map_or("?".into(), num),
+                    cp.dynamic_friction.map_or("?".into(), num),
+                    cp.viscous_friction.map_or("?".into(), num),
+                    h.transition_velocity.map_or("?".into(), num),
+                    cp.dissipation.map_or("?".into(), num),
+                );
+            }
+        }
+    }
+    s
+}

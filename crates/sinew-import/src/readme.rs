@@ -59,9 +59,7 @@ pub(crate) fn readme(tx: &Tx<'_>, options: &Options) -> String {
     if approx.is_empty() && wraps == 0 {
         let _ = writeln!(s, "Nothing.");
     }
-    for (e, how) in approx {
-        let _ = writeln!(s, "- {} `{}` (line {}): {how}", e.kind, e.name, e.line);
-    }
+    s += &grouped(&approx);
     if wraps > 0 {
         let _ = writeln!(
             s,
@@ -76,9 +74,7 @@ pub(crate) fn readme(tx: &Tx<'_>, options: &Options) -> String {
     if left.is_empty() {
         let _ = writeln!(s, "Nothing.");
     }
-    for (e, why) in left {
-        let _ = writeln!(s, "- {} `{}` (line {}): {why}", e.kind, e.name, e.line);
-    }
+    s += &grouped(&left);
     let mut display: BTreeMap<&str, usize> = BTreeMap::new();
     for e in r.not_modelled() {
         *display.entry(e.kind.as_str()).or_default() += 1;
@@ -87,8 +83,27 @@ pub(crate) fn readme(tx: &Tx<'_>, options: &Options) -> String {
         let list: Vec<String> = display.iter().map(|(k, n)| format!("{n} {k}")).collect();
         let _ = writeln!(s, "\nNot part of a simulation model (display data, markers, groups): {}.", list.join(", "));
     }
+    s += &crate::forces::contact_notes(tx);
     if let Some(o) = &options.overlay {
         let _ = writeln!(s, "\n## Flexible bones\n\nFrom `overlay.yaml`: {} (section properties and their sources are in that file).", o.links().join(", "));
+    }
+    s
+}
+
+/// One bullet per (kind, reason), naming every element it applies to with its line.
+fn grouped(items: &[(&Entry, &str)]) -> String {
+    let mut groups: Vec<((&str, &str), Vec<String>)> = Vec::new();
+    for (e, why) in items {
+        let key = (e.kind.as_str(), *why);
+        let label = if e.name.is_empty() { format!("line {}", e.line) } else { format!("`{}` (line {})", e.name, e.line) };
+        match groups.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, v)) => v.push(label),
+            None => groups.push((key, vec![label])),
+        }
+    }
+    let mut s = String::new();
+    for ((kind, why), names) in groups {
+        let _ = writeln!(s, "- {kind} {}: {why}", names.join(", "));
     }
     s
 }
