@@ -47,16 +47,6 @@ fn imported(stem: &str, allow_partial: bool) -> (Model, sinew_import::Import) {
     (model, out)
 }
 
-/// The imported model's joints alone: its YAML up to the wrap surfaces and
-/// muscles (body poses depend on the joints only).
-fn imported_joints(stem: &str, allow_partial: bool) -> Model {
-    let dir = tempfile::tempdir().unwrap();
-    let (yaml, out) = import_to(stem, dir.path(), allow_partial);
-    let cut = ["\n# OpenSim's wrap objects", "\n# OpenSim's muscles", "\nimport:"].iter().filter_map(|m| out.yaml.find(m)).min().unwrap_or(out.yaml.len());
-    std::fs::write(&yaml, &out.yaml[..cut]).unwrap();
-    sinew_model::load(&yaml).unwrap_or_else(|e| panic!("{e}"))
-}
-
 /// The model's generalized coordinates `q` at a fixture pose (by name).
 fn q_of(model: &Model, names: &[String], qo: &[f64]) -> Vec<f64> {
     let mut q = vec![0.0; model.n_coords];
@@ -80,7 +70,7 @@ fn names_of(fx: &serde_json::Value) -> Vec<String> {
 /// OpenSim's to 2.7e-15 m). A coupled coordinate is computed by sinew from
 /// its independent one, OpenSim's assembled value (accuracy 1e-9) is not used.
 fn poses_match(stem: &str, allow_partial: bool) {
-    let model = imported_joints(stem, allow_partial);
+    let (model, _) = imported(stem, allow_partial);
     let fx = json(&root().join(format!("tests/fixtures/opensim/{stem}/poses.json")));
     let names = names_of(&fx);
     let mut d = Dynamics::new(&model);
@@ -128,4 +118,105 @@ fn toy_landing_body_poses_match_opensim() {
 #[test]
 fn rajagopal_body_poses_match_opensim() {
     poses_match("Rajagopal2016", true);
+}
+
+/// Path lengths and moment arms of the imported muscles against OpenSim's,
+/// at every fixture pose where OpenSim's path has no active wrap object and
+/// the fixture does not exclude the muscle (a path change or a length jump
+/// within ±1e-3, or OpenSim's moment arm departing from −dL/dq).
+///
+/// Lengths to 1e-9 m: a sum of straight segments between the same points
+/// (conditional points dropped outside their range, moving points at their
+/// functions of the clamped coordinate), evaluated in double precision on
+/// both sides (sinew-osim's own lengths meet OpenSim's to 1.8e-15 m).
+/// Moment arms `r = −dL/dq` by central differences of sinew's length with
+/// h = 1e-5 against `computeMomentArm`, to 1e-9 m: truncation h²|L‴|/6 ≤
+/// 1.7e-11 m for |L‴| ≤ 1 m/rad³, round-off ~1e-16 m / 1e-5 = 1e-11 m.
+/// Within h of a coordinate's range end (pose 0 is the default pose, often
+/// at a range end where the joint splines end and continue linearly, so L″
+/// jumps) the second-order one-sided difference from inside the range
+/// (truncation h²|L‴|/3), as OpenSim's spline derivative there is the inside one.
+/// Coordinates sinew eliminates (locked, coupled) have no q of their own and
+/// are skipped; along a coupler OpenSim's moment arm is the total derivative,
+/// which is what sinew's independent coordinate gives.
+fn paths_match(stem: &str, allow_partial: bool, poses: usize) {
+    let (model, _) = imported(stem, allow_partial);
+    let fx = json(&root().join(format!("tests/fixtures/opensim/{stem}/poses.json")));
+    let names = names_of(&fx);
+    let h = 1e-5;
+    let (mut el, mut er, mut nl, mut nr) = (0.0f64, 0.0f64, 0, 0);
+    for pose in fx["poses"].as_array().unwrap().iter().take(poses) {
+        let q = q_of(&model, &names, &floats(&pose["q"]));
+        let lengths = sinew_dynamics::muscle_lengths(&model, &q);
+        let mut arms: Vec<Option<(Vec<f64>, Vec<f64>)>> = vec![None; model.n_coords];
+        for (i, mu) in model.muscles.iter().enumerate() {
+            let o = &pose["muscles"][&mu.name];
+            if o["excluded"].as_bool().unwrap() || !o["wrap_active"].as_array().unwrap().is_empty() {
+                continue;
+            }
+            el = el.max((lengths[i] - o["length"].as_f64().unwrap()).abs());
+            nl += 1;
+            for (c, r) in o["moment_arms"].as_object().unwrap() {
+                let Some(k) = model.coordinates.iter().find(|x| x.name == *c).and_then(|x| match x.role {
+                    CoordinateRole::Independent(k) => Some(k),
+                    _ => None,
+                }) else {
+                    continue;
+                };
+                let range = model.coordinates.iter().find(|x| x.role == CoordinateRole::Independent(k)).and_then(|x| x.range);
+                let side = match range {
+                    Some((lo, _)) if q[k] - h < lo => 1.0,
+                    Some((_, hi)) if q[k] + h > hi => -1.0,
+                    _ => 0.0,
+                };
+                let (l1, l2) = arms[k].get_or_insert_with(|| {
+                    let at = |d: f64| {
+                        let mut qd = q.clone();
+                        qd[k] += d;
+                        sinew_dynamics::muscle_lengths(&model, &qd)
+                    };
+                    if side == 0.0 { (at(h), at(-h)) } else { (at(side * h), at(2.0 * side * h)) }
+                });
+                let ours = if side == 0.0 {
+                    -(l1[i] - l2[i]) / (2.0 * h)
+                } else {
+                    -side * (-3.0 * lengths[i] + 4.0 * l1[i] - l2[i]) / (2.0 * h)
+                };
+                er = er.max((ours - r.as_f64().unwrap()).abs());
+                nr += 1;
+            }
+        }
+    }
+    println!("{stem}: {nl} path lengths, max error {el:.3e} m; {nr} moment arms, max error {er:.3e} m");
+    assert!(nl > 0 && nr > 0, "nothing compared");
+    assert!(el <= 1e-9, "{stem}: path length error {el:.3e} m");
+    assert!(er <= 1e-9, "{stem}: moment arm error {er:.3e} m");
+}
+
+#[test]
+fn arm26_paths_match_opensim() {
+    paths_match("arm26", false, 100);
+}
+
+#[test]
+#[ignore = "conditional and moving path points are not yet in the dynamics"]
+fn leg6dof9musc_paths_match_opensim() {
+    paths_match("leg6dof9musc", false, 100);
+}
+
+#[test]
+#[ignore = "conditional and moving path points are not yet in the dynamics"]
+fn gait10dof18musc_paths_match_opensim() {
+    paths_match("gait10dof18musc", false, 100);
+}
+
+#[test]
+#[ignore = "conditional and moving path points are not yet in the dynamics"]
+fn toy_landing_paths_match_opensim() {
+    paths_match("ToyLandingModel", true, 100);
+}
+
+#[test]
+fn rajagopal_paths_match_opensim() {
+    paths_match("Rajagopal2016", true, 100);
 }
