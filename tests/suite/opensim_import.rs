@@ -220,3 +220,105 @@ fn toy_landing_paths_match_opensim() {
 fn rajagopal_paths_match_opensim() {
     paths_match("Rajagopal2016", true, 100);
 }
+
+/// `sinew import` (what the command runs) of a mutated copy of a fixture
+/// model: the error, which must name the file with a line.
+fn import_error(stem: &str, from: &str, to: &str, allow_partial: bool) -> String {
+    let text = std::fs::read_to_string(osim(stem)).unwrap();
+    assert!(text.contains(from), "{from:?} not in {stem}.osim");
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.osim");
+    std::fs::write(&bad, text.replacen(from, to, 1)).unwrap();
+    let args = sinew::import::ImportArgs { model: bad, out: dir.path().join("out"), allow_partial, overlay: None };
+    let e = format!("{:#}", sinew::import::import_command(&args).expect_err("refused"));
+    let at = e.find("bad.osim:").unwrap_or_else(|| panic!("no file in: {e}"));
+    assert!(e[at + 9..].starts_with(|c: char| c.is_ascii_digit()), "no line in: {e}");
+    e
+}
+
+#[test]
+fn broken_xml_is_refused_with_its_line() {
+    let e = import_error("arm26", "</BodySet>", "</BodySe>", false);
+    assert!(e.contains("expected well-formed XML"), "{e}");
+}
+
+#[test]
+fn missing_socket_is_refused_naming_the_joint() {
+    let e = import_error("arm26", "<socket_child_frame>base_offset</socket_child_frame>", "", false);
+    assert!(e.contains("WeldJoint[@name=offset]") && e.contains("socket_child_frame"), "{e}");
+}
+
+#[test]
+fn joint_with_a_missing_parent_is_refused() {
+    let e = import_error("arm26", "<socket_parent>/bodyset/base</socket_parent>", "<socket_parent>/bodyset/nobody</socket_parent>", false);
+    assert!(e.contains("/bodyset/nobody"), "{e}");
+}
+
+#[test]
+fn spline_with_mismatched_knots_is_refused() {
+    let e = import_error("leg6dof9musc", "<x> -2.0944 -1.74533 ", "<x> -2.0944 ", false);
+    assert!(e.contains("SimmSpline") && e.contains("TransformAxis[@name=translation1]"), "{e}");
+}
+
+#[test]
+fn negative_optimal_fiber_length_is_refused() {
+    let e = import_error("arm26", "<optimal_fiber_length>0.13400000000000001</optimal_fiber_length>", "<optimal_fiber_length>-0.134</optimal_fiber_length>", false);
+    assert!(e.contains("Thelen2003Muscle[@name=TRIlong]") && e.contains("optimal_fiber_length") && e.contains("-0.134"), "{e}");
+}
+
+#[test]
+fn unknown_function_type_is_refused() {
+    let text = std::fs::read_to_string(osim("leg6dof9musc")).unwrap();
+    let first = text.find("<SimmSpline>").unwrap();
+    let close = first + text[first..].find("</SimmSpline>").unwrap();
+    let block = &text[first..close + "</SimmSpline>".len()];
+    let e = import_error("leg6dof9musc", block, &block.replace("SimmSpline", "WobblySpline"), false);
+    assert!(e.contains("WobblySpline"), "{e}");
+}
+
+#[test]
+fn reversed_joint_is_refused() {
+    let e = import_error("arm26", "<socket_child_frame>base_offset</socket_child_frame>", "<socket_child_frame>ground_offset</socket_child_frame>", false);
+    assert!(e.contains("WeldJoint[@name=offset]") && e.contains("reversed joints are not supported"), "{e}");
+}
+
+/// Without `allow_partial` every element sinew does not model is listed,
+/// each with its line and path; with it, they are left out and listed in
+/// the README and `import.left_out` (which `sinew check` prints).
+#[test]
+fn untranslatable_elements_are_listed_or_left_out() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = |allow_partial| sinew::import::ImportArgs { model: osim("ToyLandingModel"), out: dir.path().to_path_buf(), allow_partial, overlay: None };
+    let e = format!("{:#}", sinew::import::import_command(&args(false)).expect_err("refused"));
+    assert!(e.starts_with("12 elements of"), "{e}");
+    assert!(e.contains("ToyLandingModel.osim:8109: /OpenSimDocument/Model[@name=ToyLandingModel]/ForceSet/objects/BushingForce[@name=BackBushing]: "), "{e}");
+    let summary = sinew::import::import_command(&args(true)).unwrap();
+    assert!(summary.contains("12 left out"), "{summary}");
+    let readme = std::fs::read_to_string(dir.path().join("README.md")).unwrap();
+    assert!(readme.contains("- BushingForce `BackBushing` (line 8109)"), "{readme}");
+    let check = sinew::check::check_model(&dir.path().join("ToyLandingModel.yaml")).unwrap();
+    assert!(check.contains("12 element(s) left out") && check.contains("left out: BushingForce `BackBushing` (line 8109)"), "{check}");
+}
+
+/// The overlay makes a body flexible; re-importing with `<out>/overlay.yaml`
+/// (used by default) gives the same files, byte for byte; an overlay naming
+/// no body of the model is refused with its line.
+#[test]
+fn overlay_is_merged_and_reimport_is_identical() {
+    let dir = tempfile::tempdir().unwrap();
+    let overlay = dir.path().join("my_overlay.yaml");
+    std::fs::write(&overlay, "# test overlay\nflexible_links:\n  - link: r_humerus\n    length: 0.2904\n    axis: [0, -1, 0]\n    bending_direction: [1, 0, 0]\n    youngs_modulus: 17.0e9\n    second_moment_of_area: 7.3e-9\n    surface_distance: 0.01\n    elements: 2\n").unwrap();
+    let out = dir.path().join("arm26");
+    let args = |overlay| sinew::import::ImportArgs { model: osim("arm26"), out: out.clone(), allow_partial: false, overlay };
+    sinew::import::import_command(&args(Some(overlay.clone()))).unwrap();
+    let model = sinew_model::load(&out.join("arm26.yaml")).unwrap();
+    assert_eq!(model.flexible.len(), 1);
+    let files = ["arm26.yaml", "arm26.urdf", "README.md", "overlay.yaml"];
+    let first: Vec<String> = files.iter().map(|f| std::fs::read_to_string(out.join(f)).unwrap()).collect();
+    sinew::import::import_command(&args(None)).unwrap();
+    let second: Vec<String> = files.iter().map(|f| std::fs::read_to_string(out.join(f)).unwrap()).collect();
+    assert!(first == second, "re-import changed the files");
+    std::fs::write(&overlay, "flexible_links:\n  - link: r_femur\n    length: 0.4\n").unwrap();
+    let e = format!("{:#}", sinew::import::import_command(&args(Some(overlay))).unwrap_err());
+    assert!(e.contains("my_overlay.yaml:2: flexible_links[0].link: expected a body of") && e.contains("found `r_femur`"), "{e}");
+}

@@ -136,3 +136,34 @@ pub(crate) fn urdf(tx: &Tx<'_>, options: &Options, links: &str, joints: &str) ->
         xml(&tx.m.name)
     )
 }
+
+/// Mass [kg] and inertia [kg m²] of a rigid end link (sinew needs both > 0 on
+/// a moving link; 1 mg and 1e-9 kg m² add nothing measurable to a bone).
+const END_MASS: f64 = 1e-6;
+const END_INERTIA: f64 = 1e-9;
+
+/// The rigid end links of flexible bodies (`Tx::attach`), with their fixed
+/// joints: `<body>_proximal` at the beam's clamp (the link origin, where the
+/// beam neither deflects nor turns), `<body>_distal` at its tip (moving with
+/// the tip's deflection and slope).
+pub(crate) fn beam_ends(tx: &mut Tx<'_>) -> String {
+    let mut s = String::new();
+    for (b, distal) in tx.ends.clone() {
+        let body = &tx.m.bodies[b];
+        let beam = tx.beams.iter().find(|x| x.body == b).map(|x| (x.axis, x.length)).unwrap_or(([1.0, 0.0, 0.0], 0.0));
+        let shift = if distal { beam.1 } else { 0.0 };
+        let name = crate::end_name(&body.name, distal);
+        s += &format!(
+            "  <link name=\"{n}\">\n    <inertial><origin xyz=\"0 0 0\"/><mass value=\"{m}\"/><inertia ixx=\"{i}\" iyy=\"{i}\" izz=\"{i}\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>\n  </link>\n  <joint name=\"{n}\" type=\"fixed\">\n    <parent link=\"{p}\"/><child link=\"{n}\"/>\n    <origin xyz=\"{x} {y} {z}\" rpy=\"0 0 0\"/>\n  </joint>\n",
+            n = xml(&name), p = xml(&body.name), m = num(END_MASS), i = num(END_INERTIA),
+            x = num(shift * beam.0[0]), y = num(shift * beam.0[1]), z = num(shift * beam.0[2])
+        );
+        let how = if distal {
+            "what the .osim fixes in this body beyond the flexible beam's tip is on a rigid end link fixed to the tip (it moves with the tip's deflection and slope)"
+        } else {
+            "what the .osim fixes in this body before the flexible beam's origin is on a rigid end link at the clamp (exact: the clamped section neither deflects nor turns)"
+        };
+        tx.approx("flexible body end", &name, body.line, &tx.elem("BodySet", "Body", &body.name), how);
+    }
+    s
+}

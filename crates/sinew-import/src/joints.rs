@@ -60,9 +60,10 @@ pub(crate) fn translate(tx: &mut Tx<'_>, tree: &Tree) -> Result<Joints, ImportEr
                 urdf_origin(&p.iso, p.written)
             }
         };
+        let (parent, xyz) = tx.attach(p.body, xyz);
         urdf += &format!(
             "  <joint name=\"{}\" type=\"fixed\">\n    <parent link=\"{}\"/><child link=\"{}\"/>\n    <origin xyz=\"{} {} {}\" rpy=\"{} {} {}\"/>\n  </joint>\n",
-            xml(&joint.name), xml(tx.link(p.body)), xml(tx.link(c.body)),
+            xml(&joint.name), xml(&parent), xml(tx.link(c.body)),
             num(xyz[0]), num(xyz[1]), num(xyz[2]), num(rpy[0]), num(rpy[1]), num(rpy[2])
         );
     }

@@ -87,7 +87,10 @@ pub fn import_file(path: &Path, options: &Options) -> Result<Import, ImportError
 
 /// Imports a read `.osim` document.
 pub fn import(doc: &Document, options: &Options) -> Result<Import, ImportError> {
-    let mut tx = Tx { doc, m: &doc.model, report: Report::default(), refusals: Vec::new(), allow_partial: options.allow_partial };
+    let beams = options.overlay.as_ref().map_or_else(Vec::new, |o| {
+        o.beams().into_iter().filter_map(|(name, axis, length)| Some(Beam { body: doc.model.find_body(&name)?, axis, length })).collect()
+    });
+    let mut tx = Tx { doc, m: &doc.model, report: Report::default(), refusals: Vec::new(), allow_partial: options.allow_partial, beams, ends: Vec::new() };
     let tree = bodies::tree(&tx)?;
     let joints = joints::translate(&mut tx, &tree)?;
     let couplers = joints::couplers(&mut tx)?;
@@ -104,7 +107,8 @@ pub fn import(doc: &Document, options: &Options) -> Result<Import, ImportError> 
         return Err(ImportError::Untranslatable { file: doc.file.clone(), items: tx.refusals });
     }
     let links = bodies::links(&mut tx, &contact);
-    let urdf = bodies::urdf(&tx, options, &links, &joints.urdf);
+    let ends = bodies::beam_ends(&mut tx);
+    let urdf = bodies::urdf(&tx, options, &(links + &ends), &joints.urdf);
     let mut yaml = header(&tx, options);
     yaml += &joints.yaml;
     yaml += &couplers;
@@ -123,9 +127,47 @@ pub(crate) struct Tx<'a> {
     pub report: Report,
     pub refusals: Vec<Refusal>,
     pub allow_partial: bool,
+    /// The overlay's flexible bodies.
+    pub beams: Vec<Beam>,
+    /// Rigid ends added to flexible bodies: `(body, distal)` (distal: past the beam's length; else before its origin).
+    pub ends: Vec<(usize, bool)>,
 }
 
+/// A body the overlay makes flexible: a beam from its frame origin along `axis`.
+pub(crate) struct Beam {
+    pub body: usize,
+    pub axis: [f64; 3],
+    pub length: f64,
+}
+
+/// How far outside `[0, length]` a station may be and still sit on the beam [m]
+/// (round-off of the positions written).
+const STATION_SLACK: f64 = 1e-12;
+
 impl Tx<'_> {
+    /// The link and position for something fixed in `body` at `p` (body
+    /// frame): on a flexible body, a station outside the beam's `[0, L]`
+    /// goes to a rigid end link (`<body>_proximal` at the beam's clamp,
+    /// `<body>_distal` at its tip), since sinew places everything on a
+    /// flexible link at a station of the beam.
+    pub fn attach(&mut self, body: Option<usize>, p: [f64; 3]) -> (String, [f64; 3]) {
+        let name = self.link(body).to_string();
+        let Some(b) = body else { return (name, p) };
+        let Some(beam) = self.beams.iter().find(|x| x.body == b) else { return (name, p) };
+        let a = beam.axis;
+        let station = p[0] * a[0] + p[1] * a[1] + p[2] * a[2];
+        let (distal, shift) = if station < -STATION_SLACK {
+            (false, 0.0)
+        } else if station > beam.length + STATION_SLACK {
+            (true, beam.length)
+        } else {
+            return (name, p);
+        };
+        if !self.ends.contains(&(b, distal)) {
+            self.ends.push((b, distal));
+        }
+        (end_name(&name, distal), [p[0] - shift * a[0], p[1] - shift * a[1], p[2] - shift * a[2]])
+    }
     /// Element path of an object of a Set.
     pub fn elem(&self, set: &str, kind: &str, name: &str) -> String {
         format!("/OpenSimDocument/Model[@name={}]/{set}/objects/{kind}[@name={name}]", self.m.name)
@@ -154,6 +196,11 @@ impl Tx<'_> {
     pub fn link(&self, body: Option<usize>) -> &str {
         body.map_or(self.m.ground_name.as_str(), |b| self.m.bodies[b].name.as_str())
     }
+}
+
+/// The rigid end link of a flexible body.
+pub(crate) fn end_name(body: &str, distal: bool) -> String {
+    format!("{body}_{}", if distal { "distal" } else { "proximal" })
 }
 
 /// The YAML's first lines: provenance, credits, name, URDF, gravity.

@@ -35,7 +35,6 @@ pub(crate) fn wrap_surfaces(tx: &mut Tx<'_>) -> String {
 }
 
 fn wrap_surface(tx: &mut Tx<'_>, body: Option<usize>, w: &WrapObject) -> Option<String> {
-    let owner = tx.link(body).to_string();
     let (kind, size) = match &w.shape {
         WrapShape::Cylinder { radius, length } => ("WrapCylinder", format!("shape: cylinder, radius: {}, length: {}", num(radius.unwrap_or(1.0)), num(length.unwrap_or(1.0)))),
         WrapShape::Sphere { radius } => ("WrapSphere", format!("shape: sphere, radius: {}", num(radius.unwrap_or(1.0)))),
@@ -54,7 +53,7 @@ fn wrap_surface(tx: &mut Tx<'_>, body: Option<usize>, w: &WrapObject) -> Option<
         tx.ok(kind, &w.name, w.line, &path, Some("inactive in the file: OpenSim does not wrap over it, so it is not included".into()));
         return None;
     }
-    let t = w.translation.map_or([0.0; 3], |v| [v.x, v.y, v.z]);
+    let (owner, t) = tx.attach(body, w.translation.map_or([0.0; 3], |v| [v.x, v.y, v.z]));
     let o = w.xyz_body_rotation.map_or([0.0; 3], |v| [v.x, v.y, v.z]);
     let quadrant = match w.quadrant.as_deref() {
         None | Some("all") => String::new(),
@@ -291,10 +290,14 @@ fn wrap_kind(tx: &Tx<'_>, name: &str) -> Option<Option<&'static str>> {
 /// One path point: fixed, conditional or moving, its location in the link frame.
 fn point(tx: &mut Tx<'_>, pt: &PathPoint, path: &str) -> Result<String, ImportError> {
     let placed = place(tx.m, pt.parent.frame).map_err(|e| tx.hard(pt.parent.line, &format!("{path}/socket_parent_frame"), "a frame fixed in a body", e))?;
-    let body = text::name(tx.link(placed.body));
     let loc = pt.location.map_or(nalgebra::Point3::origin(), nalgebra::Point3::from);
     let p = placed.iso * loc;
-    let pos = vec3(&[p.x, p.y, p.z]);
+    let (body, p) = match pt.kind {
+        PathPointKind::Moving { .. } => (tx.link(placed.body).to_string(), [p.x, p.y, p.z]),
+        _ => tx.attach(placed.body, [p.x, p.y, p.z]),
+    };
+    let body = text::name(&body);
+    let pos = vec3(&p);
     let coord = |r: &sinew_osim::CoordSocket| tx.m.coordinate(r.coordinate).map_or("?".to_string(), |c| text::name(&c.name));
     Ok(match &pt.kind {
         PathPointKind::Fixed => format!("        - {{ body: {body}, position: {pos} }}    # {}\n", pt.name),

@@ -70,6 +70,24 @@ impl Overlay {
         self.links.iter().filter_map(|l| l.get("link").and_then(Value::as_str)).collect()
     }
 
+    /// `(link, unit axis, length)` of every flexible link that gives a
+    /// numeric `length` (the loader checks the rest).
+    pub fn beams(&self) -> Vec<(String, [f64; 3], f64)> {
+        self.links
+            .iter()
+            .filter_map(|l| {
+                let name = l.get("link")?.as_str()?.to_string();
+                let length = l.get("length")?.as_f64()?;
+                let axis: Vec<f64> = match l.get("axis") {
+                    Some(Value::Sequence(a)) => a.iter().filter_map(Value::as_f64).collect(),
+                    _ => vec![1.0, 0.0, 0.0],
+                };
+                let n = axis.iter().map(|x| x * x).sum::<f64>().sqrt();
+                (axis.len() == 3 && n > 0.0).then(|| (name, [axis[0] / n, axis[1] / n, axis[2] / n], length))
+            })
+            .collect()
+    }
+
     /// Checks that every link is a body of `doc`, and gives the model YAML's
     /// `flexible_links` section.
     pub(crate) fn check(&self, doc: &Document) -> Result<String, ImportError> {
@@ -90,8 +108,7 @@ impl Overlay {
         }
         let body = serde_yaml::to_string(&Value::Sequence(self.links.clone())).unwrap_or_default();
         let indented: String = body.lines().map(|l| format!("  {l}\n")).collect();
-        let name = self.file.file_name().map_or_else(|| "the overlay".to_string(), |n| n.to_string_lossy().into_owned());
-        Ok(format!("\n# Flexible bones from {name} (its comments give the sources of the section properties).\nflexible_links:\n{indented}"))
+        Ok(format!("\n# Flexible bones from the overlay (kept beside this file as overlay.yaml; its comments give the sources).\nflexible_links:\n{indented}"))
     }
 }
 
