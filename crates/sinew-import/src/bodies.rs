@@ -161,7 +161,7 @@ pub(crate) fn beam_ends(tx: &mut Tx<'_>) -> String {
         let how = if distal {
             "what the .osim fixes in this body beyond the flexible beam's tip is on a rigid end link fixed to the tip (it moves with the tip's deflection and slope)"
         } else {
-            "what the .osim fixes in this body before the flexible beam's origin is on a rigid end link at the clamp (exact: the clamped section neither deflects nor turns)"
+            "what the .osim fixes in this body before the flexible beam's origin, and its MovingPathPoints, are on a rigid end link at the clamp (the clamped section neither deflects nor turns)"
         };
         tx.approx("flexible body end", &name, body.line, &tx.elem("BodySet", "Body", &body.name), how);
     }

@@ -55,9 +55,10 @@ pub(crate) fn translate(tx: &mut Tx<'_>, tree: &Tree) -> Result<Joints, ImportEr
                 urdf_origin(&iso, if exact { p.written } else { None })
             }
             None => {
-                yaml += &custom_entry(tx, joint, &path, c.iso, c.written)?;
+                let (pf, shift) = beam_station(tx, joint, p);
+                yaml += &custom_entry(tx, joint, &path, c.iso, c.written, shift)?;
                 tx.ok(joint.kind.class(), &joint.name, joint.line, &path, None);
-                urdf_origin(&p.iso, p.written)
+                pf
             }
         };
         let (parent, xyz) = tx.attach(p.body, xyz);
@@ -90,8 +91,72 @@ fn constant_transform(st: &SpatialTransform) -> Isometry3<f64> {
     Isometry3::from_parts(Translation3::from(p), rot)
 }
 
+/// The URDF origin of a custom joint, and the constant to subtract from its
+/// translation functions (along F's x, y, z). On a flexible parent, a joint
+/// whose parent frame sits at one station but whose translations carry the
+/// child far along the beam (OpenSim's knees: F at the hip centre, the tibia
+/// moved 0.4 m down by splines) is moved to the station of the child's origin
+/// at the default coordinates, so that the child hangs from the bent bone
+/// there; the translations are reduced by the same offset (in F), so the pose
+/// is unchanged. Only for translation axes along F's x, y, z.
+fn beam_station(tx: &mut Tx<'_>, joint: &Joint, p: &crate::frames::Placed) -> (([f64; 3], [f64; 3]), [f64; 3]) {
+    let plain = (urdf_origin(&p.iso, p.written), [0.0; 3]);
+    let (Some(b), JointKind::Custom(st)) = (p.body, &joint.kind) else { return plain };
+    let Some(beam) = tx.beams.iter().find(|x| x.body == b) else { return plain };
+    let unit = [Vector3::x(), Vector3::y(), Vector3::z()];
+    let axes_ok = st.axes[3..].iter().zip(unit).all(|(ax, u)| ax.axis.is_none_or(|a| (a.normalize() - u).amax() < 1e-15));
+    if !axes_ok || st.axes.len() != 6 {
+        return plain;
+    }
+    let default = |name: &str| joint.coordinates.iter().find(|c| c.name == name).map_or(0.0, |c| c.default_value_or_default());
+    let p_fm: Vector3<f64> = st.axes[3..]
+        .iter()
+        .zip(unit)
+        .map(|(ax, u)| u * ax.function.as_ref().map_or(0.0, |f| f.value(ax.coordinates.first().map_or(0.0, |c| default(c)))))
+        .sum();
+    let axis = Vector3::from(beam.axis);
+    let origin = p.iso.translation.vector;
+    let child = origin + p.iso.rotation * p_fm;
+    let s_f = origin.dot(&axis);
+    let s_c = child.dot(&axis).clamp(0.0, beam.length);
+    if (s_c - s_f).abs() < 1e-9 {
+        return plain;
+    }
+    let d = axis * (s_c - s_f);
+    let in_f = p.iso.rotation.inverse() * d;
+    let ((xyz, rpy), _) = plain;
+    let name = tx.link(Some(b)).to_string();
+    tx.approx(joint.kind.class(), &joint.name, joint.line, &tx.elem("JointSet", joint.kind.class(), &joint.name), format!(
+        "parent frame moved {} m along the flexible `{name}` to station {} (where its child sits at the default coordinates), translations reduced by the same offset: the same pose, but the child hangs from the bent bone there",
+        num(s_c - s_f), num(s_c)));
+    (([xyz[0] + d.x, xyz[1] + d.y, xyz[2] + d.z], rpy), [in_f.x, in_f.y, in_f.z])
+}
+
+/// `f − c`.
+fn shifted(f: &sinew_osim::Function, c: f64) -> sinew_osim::Function {
+    use sinew_osim::Function as F;
+    use sinew_osim::function::{PiecewiseConstant, PiecewiseLinear, SimmSpline};
+    let down = |y: &[f64]| y.iter().map(|v| v - c).collect::<Vec<f64>>();
+    match f {
+        F::Constant(v) => F::Constant(v - c),
+        F::Linear { slope, intercept } => F::Linear { slope: *slope, intercept: intercept - c },
+        F::Polynomial(k) => {
+            let mut k = k.clone();
+            if let Some(last) = k.last_mut() {
+                *last -= c;
+            }
+            F::Polynomial(k)
+        }
+        F::Multiplier { scale, function: g } if *scale != 0.0 => F::Multiplier { scale: *scale, function: Box::new(shifted(g, c / scale)) },
+        F::Multiplier { .. } => F::Constant(-c),
+        F::SimmSpline(sp) => SimmSpline::new(sp.x().to_vec(), down(sp.y())).map_or_else(|| f.clone(), F::SimmSpline),
+        F::PiecewiseLinear(sp) => PiecewiseLinear::new(sp.x().to_vec(), down(sp.y())).map_or_else(|| f.clone(), F::PiecewiseLinear),
+        F::PiecewiseConstant(sp) => PiecewiseConstant::new(sp.x().to_vec(), down(sp.y())).map_or_else(|| f.clone(), F::PiecewiseConstant),
+    }
+}
+
 /// One `custom_joints` entry.
-fn custom_entry(tx: &mut Tx<'_>, joint: &Joint, path: &str, child: Isometry3<f64>, written: Option<([f64; 3], [f64; 3])>) -> Result<String, ImportError> {
+fn custom_entry(tx: &mut Tx<'_>, joint: &Joint, path: &str, child: Isometry3<f64>, written: Option<([f64; 3], [f64; 3])>, shift: [f64; 3]) -> Result<String, ImportError> {
     let mut s = format!("  - joint: {}    # {}\n", text::name(&joint.name), joint.kind.class());
     if let Some(t) = preset(&joint.kind) {
         s += &format!("    type: {t}\n");
@@ -109,7 +174,12 @@ fn custom_entry(tx: &mut Tx<'_>, joint: &Joint, path: &str, child: Isometry3<f64
             }
             let a = ax.axis.map_or([1.0, 0.0, 0.0], |v| [v.x, v.y, v.z]);
             let coord = ax.coordinates.first().map(|c| format!(", coordinate: {}", text::name(c))).unwrap_or_default();
-            let f = ax.function.as_ref().map_or_else(|| "{ constant: 0.0 }".to_string(), function);
+            let f = match (ax.function.as_ref(), k >= 3 && shift[k - 3] != 0.0) {
+                (Some(f), true) => function(&shifted(f, shift[k - 3])),
+                (None, true) => format!("{{ constant: {} }}", num(-shift[k - 3])),
+                (Some(f), false) => function(f),
+                (None, false) => "{ constant: 0.0 }".to_string(),
+            };
             s += &format!("    {}: {{ axis: {}{coord}, function: {f} }}\n", AXES[k.min(5)], vec3(&a));
         }
     }

@@ -145,6 +145,20 @@ pub(crate) struct Beam {
 const STATION_SLACK: f64 = 1e-12;
 
 impl Tx<'_> {
+    /// The link for a MovingPathPoint of `body`: on a flexible body the rigid
+    /// end link at the clamp (a moving point has no fixed station on the beam;
+    /// the clamp section neither deflects nor turns, so the point moves as
+    /// OpenSim's does relative to the body's rigid frame, and not with the bending).
+    pub fn attach_moving(&mut self, body: Option<usize>, point: &str, line: u32, path: &str) -> String {
+        let name = self.link(body).to_string();
+        let Some(b) = body.filter(|b| self.beams.iter().any(|x| x.body == *b)) else { return name };
+        if !self.ends.contains(&(b, false)) {
+            self.ends.push((b, false));
+        }
+        self.approx("MovingPathPoint", point, line, path, format!("on the flexible `{name}`: carried by its rigid end link at the clamp, so it does not follow the bone's bending"));
+        end_name(&name, false)
+    }
+
     /// The link and position for something fixed in `body` at `p` (body
     /// frame): on a flexible body, a station outside the beam's `[0, L]`
     /// goes to a rigid end link (`<body>_proximal` at the beam's clamp,

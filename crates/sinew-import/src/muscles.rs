@@ -293,7 +293,7 @@ fn point(tx: &mut Tx<'_>, pt: &PathPoint, path: &str) -> Result<String, ImportEr
     let loc = pt.location.map_or(nalgebra::Point3::origin(), nalgebra::Point3::from);
     let p = placed.iso * loc;
     let (body, p) = match pt.kind {
-        PathPointKind::Moving { .. } => (tx.link(placed.body).to_string(), [p.x, p.y, p.z]),
+        PathPointKind::Moving { .. } => (tx.attach_moving(placed.body, &pt.name, pt.line, path), [p.x, p.y, p.z]),
         _ => tx.attach(placed.body, [p.x, p.y, p.z]),
     };
     let body = text::name(&body);
