@@ -120,105 +120,111 @@ fn rajagopal_body_poses_match_opensim() {
     poses_match("Rajagopal2016", true);
 }
 
-/// Path lengths and moment arms of the imported muscles against OpenSim's,
-/// at every fixture pose where OpenSim's path has no active wrap object and
-/// the fixture does not exclude the muscle (a path change or a length jump
-/// within ±1e-3, or OpenSim's moment arm departing from −dL/dq).
+/// Path lengths and moment arms of the imported muscles against OpenSim's at
+/// every fixture pose the fixture does not exclude (a path change or length
+/// jump within ±1e-3, or OpenSim's moment arm departing from −dL/dq), with
+/// sinew's moment arms `path_moment_arms` (exact, from the partial velocities).
 ///
-/// Lengths to 1e-9 m: a sum of straight segments between the same points
-/// (conditional points dropped outside their range, moving points at their
-/// functions of the clamped coordinate), evaluated in double precision on
-/// both sides (sinew-osim's own lengths meet OpenSim's to 1.8e-15 m).
-/// Moment arms `r = −dL/dq` by central differences of sinew's length with
-/// h = 1e-5 against `computeMomentArm`, to 1e-9 m: truncation h²|L‴|/6 ≤
-/// 1.7e-11 m for |L‴| ≤ 1 m/rad³, round-off ~1e-16 m / 1e-5 = 1e-11 m.
-/// Within h of a coordinate's range end (pose 0 is the default pose, often
-/// at a range end where the joint splines end and continue linearly, so L″
-/// jumps) the second-order one-sided difference from inside the range
-/// (truncation h²|L‴|/3), as OpenSim's spline derivative there is the inside one.
-/// Coordinates sinew eliminates (locked, coupled) have no q of their own and
-/// are skipped; along a coupler OpenSim's moment arm is the total derivative,
-/// which is what sinew's independent coordinate gives.
-fn paths_match(stem: &str, allow_partial: bool, poses: usize) {
+/// - Straight paths (no wrap active in OpenSim nor in sinew): lengths and
+///   moment arms to 1e-9 m. The same points in the same frames (conditional
+///   points dropped outside their range, moving points at their functions of
+///   the clamped coordinate) in double precision: round-off only
+///   (sinew-osim's own lengths meet OpenSim's to 1.8e-15 m).
+/// - Paths over the same wrap surfaces: sinew's wrap is the shortest path over
+///   the surface, OpenSim's is not always taut. The bounds are the ones
+///   `tests/suite/arm26_paths.rs` measures and explains for arm26 (sinew
+///   longer by at most OpenSim's ellipsoid chord deficit, 3e-6 m; shorter by
+///   OpenSim's non-taut cylinder and plane-section ellipsoid paths, up to
+///   1.9e-4 m in sinew-wrap's scans, so 2e-4 m). Their moment arms differ by
+///   the slope of that length difference, whose scale there is 4.8e-5 m over
+///   ~1 rad of motion: 5e-5 m (measured: arm26 2.7e-6 m, Rajagopal2016 1.4e-5 m).
+/// - Paths over other surfaces than OpenSim's only for the reasons explained
+///   there: a cylinder contact past its ends (sinew's cylinder is infinite),
+///   a path point inside a surface, two surfaces competing for one segment.
+///
+/// Coordinates sinew eliminates (locked, coupled) have no moment arm of their
+/// own; along a coupler OpenSim's moment arm is the total derivative, which is
+/// what sinew's independent coordinate gives.
+fn paths_match(stem: &str, allow_partial: bool) {
     let (model, _) = imported(stem, allow_partial);
     let fx = json(&root().join(format!("tests/fixtures/opensim/{stem}/poses.json")));
     let names = names_of(&fx);
-    let h = 1e-5;
+    let mut d = Dynamics::new(&model);
+    let u = vec![0.0; model.n_coords];
     let (mut el, mut er, mut nl, mut nr) = (0.0f64, 0.0f64, 0, 0);
-    for pose in fx["poses"].as_array().unwrap().iter().take(poses) {
+    let (mut longer, mut shorter, mut erw, mut nw, mut other) = (0.0f64, 0.0f64, 0.0f64, 0, 0);
+    for pose in fx["poses"].as_array().unwrap() {
         let q = q_of(&model, &names, &floats(&pose["q"]));
-        let lengths = sinew_dynamics::muscle_lengths(&model, &q);
-        let mut arms: Vec<Option<(Vec<f64>, Vec<f64>)>> = vec![None; model.n_coords];
+        d.fwd_kinematics(&q, &u);
+        d.fwd_paths(&q, &u).unwrap();
         for (i, mu) in model.muscles.iter().enumerate() {
             let o = &pose["muscles"][&mu.name];
-            if o["excluded"].as_bool().unwrap() || !o["wrap_active"].as_array().unwrap().is_empty() {
+            if o["excluded"].as_bool().unwrap() {
                 continue;
             }
-            el = el.max((lengths[i] - o["length"].as_f64().unwrap()).abs());
-            nl += 1;
+            let os: Vec<&str> = o["wrap_active"].as_array().unwrap().iter().map(|w| w.as_str().unwrap()).collect();
+            let path = d.current_path(i);
+            let mine: Vec<&str> = path.segments.iter().flatten().map(|w| model.wrap_surfaces[w.surface].name.as_str()).collect();
+            let dl = path.length - o["length"].as_f64().unwrap();
+            if mine != os {
+                let past_ends = path.segments.iter().flatten().any(|w| !w.ground.local.within_length && !os.contains(&model.wrap_surfaces[w.surface].name.as_str()));
+                let explained = past_ends || !path.skipped.is_empty() || os.len() > 1;
+                assert!(explained, "{stem} {}: sinew wraps {mine:?}, OpenSim {os:?}", mu.name);
+                other += 1;
+                continue;
+            }
+            let arms = d.path_moment_arms(i);
+            let mut arm_error = 0.0f64;
             for (c, r) in o["moment_arms"].as_object().unwrap() {
-                let Some(k) = model.coordinates.iter().find(|x| x.name == *c).and_then(|x| match x.role {
-                    CoordinateRole::Independent(k) => Some(k),
-                    _ => None,
-                }) else {
-                    continue;
-                };
-                let range = model.coordinates.iter().find(|x| x.role == CoordinateRole::Independent(k)).and_then(|x| x.range);
-                let side = match range {
-                    Some((lo, _)) if q[k] - h < lo => 1.0,
-                    Some((_, hi)) if q[k] + h > hi => -1.0,
-                    _ => 0.0,
-                };
-                let (l1, l2) = arms[k].get_or_insert_with(|| {
-                    let at = |d: f64| {
-                        let mut qd = q.clone();
-                        qd[k] += d;
-                        sinew_dynamics::muscle_lengths(&model, &qd)
-                    };
-                    if side == 0.0 { (at(h), at(-h)) } else { (at(side * h), at(2.0 * side * h)) }
-                });
-                let ours = if side == 0.0 {
-                    -(l1[i] - l2[i]) / (2.0 * h)
-                } else {
-                    -side * (-3.0 * lengths[i] + 4.0 * l1[i] - l2[i]) / (2.0 * h)
-                };
-                er = er.max((ours - r.as_f64().unwrap()).abs());
-                nr += 1;
+                if let Some(CoordinateRole::Independent(k)) = model.coordinates.iter().find(|x| x.name == *c).map(|x| x.role) {
+                    arm_error = arm_error.max((arms[k] - r.as_f64().unwrap()).abs());
+                    if os.is_empty() { nr += 1 }
+                }
+            }
+            if os.is_empty() {
+                el = el.max(dl.abs());
+                er = er.max(arm_error);
+                nl += 1;
+            } else {
+                longer = longer.max(dl);
+                shorter = shorter.max(-dl);
+                erw = erw.max(arm_error);
+                nw += 1;
             }
         }
     }
-    println!("{stem}: {nl} path lengths, max error {el:.3e} m; {nr} moment arms, max error {er:.3e} m");
+    println!(
+        "{stem}: {nl} straight paths, max |dL| {el:.3e} m, {nr} moment arms, max |dr| {er:.3e} m; \
+         {nw} over the same surfaces as OpenSim, sinew longer by {longer:.2e} m, shorter by {shorter:.2e} m, max |dr| {erw:.2e} m; {other} over other surfaces"
+    );
     assert!(nl > 0 && nr > 0, "nothing compared");
-    assert!(el <= 1e-9, "{stem}: path length error {el:.3e} m");
-    assert!(er <= 1e-9, "{stem}: moment arm error {er:.3e} m");
+    assert!(el <= 1e-9 && er <= 1e-9, "{stem}: straight paths: length error {el:.3e} m, moment arm error {er:.3e} m");
+    assert!(longer <= 3e-6 && shorter <= 2e-4 && erw <= 5e-5, "{stem}: wrapped paths: longer {longer:.3e}, shorter {shorter:.3e}, moment arms {erw:.3e} m");
 }
 
 #[test]
 fn arm26_paths_match_opensim() {
-    paths_match("arm26", false, 100);
+    paths_match("arm26", false);
 }
 
 #[test]
-#[ignore = "conditional and moving path points are not yet in the dynamics"]
 fn leg6dof9musc_paths_match_opensim() {
-    paths_match("leg6dof9musc", false, 100);
+    paths_match("leg6dof9musc", false);
 }
 
 #[test]
-#[ignore = "conditional and moving path points are not yet in the dynamics"]
 fn gait10dof18musc_paths_match_opensim() {
-    paths_match("gait10dof18musc", false, 100);
+    paths_match("gait10dof18musc", false);
 }
 
 #[test]
-#[ignore = "conditional and moving path points are not yet in the dynamics"]
 fn toy_landing_paths_match_opensim() {
-    paths_match("ToyLandingModel", true, 100);
+    paths_match("ToyLandingModel", true);
 }
 
 #[test]
 fn rajagopal_paths_match_opensim() {
-    paths_match("Rajagopal2016", true, 100);
+    paths_match("Rajagopal2016", true);
 }
 
 /// `sinew import` (what the command runs) of a mutated copy of a fixture
