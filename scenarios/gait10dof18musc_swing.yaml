@@ -6,13 +6,15 @@
 description: >-
   gait10dof18musc with a flexible right femur and tibia, pelvis held: right hip flexion swing.
 model: ../models/gait10dof18musc/gait10dof18musc.yaml
-duration: 0.3                 # s
+duration: 0.25                # s
 output_interval: 0.002        # s
 drives:                       # held at constant values (rad, m)
   pelvis_tilt: { kind: constant_velocity, from: 0.0, rate: 0.0 }
   pelvis_tx: { kind: constant_velocity, from: 0.0, rate: 0.0 }
   pelvis_ty: { kind: constant_velocity, from: 0.95, rate: 0.0 }   # m, as the OpenSim forward run
   lumbar_extension: { kind: constant_velocity, from: 0.0, rate: 0.0 }
+initial_state:
+  flex: static                # bones bent by gravity and the muscles at t = 0, joints held
 excitations:
   iliopsoas_r: { step: { value: 0.5, start: 0.05, end: 0.25, base: 0.05 } }
   vasti_r: { step: { value: 0.3, start: 0.05, end: 0.25, base: 0.05 } }

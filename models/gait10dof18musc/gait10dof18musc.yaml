@@ -448,4 +448,4 @@ import:
     - { element: MovingPathPoint, name: "rect_fem_r-P3", line: 1861, reason: "on the flexible `tibia_r`: carried by its rigid end link at the clamp, so it does not follow the bone's bending" }
     - { element: MovingPathPoint, name: "vas_int_r-P4", line: 1983, reason: "on the flexible `tibia_r`: carried by its rigid end link at the clamp, so it does not follow the bone's bending" }
     - { element: "flexible body end", name: "femur_r_distal", line: 102, reason: "what the .osim fixes in this body beyond the flexible beam's tip is on a rigid end link fixed to the tip (it moves with the tip's deflection and slope)" }
-    - { element: "flexible body end", name: "tibia_r_proximal", line: 140, reason: "what the .osim fixes in this body before the flexible beam's origin is on a rigid end link at the clamp (exact: the clamped section neither deflects nor turns)" }
+    - { element: "flexible body end", name: "tibia_r_proximal", line: 140, reason: "what the .osim fixes in this body before the flexible beam's origin, and its MovingPathPoints, are on a rigid end link at the clamp (the clamped section neither deflects nor turns)" }

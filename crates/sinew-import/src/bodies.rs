@@ -88,8 +88,9 @@ fn inertial(mass: f64, inertia: Matrix3<f64>) -> (f64, Matrix3<f64>, Option<Stri
     let q = Vector3::new(p[0].max(floor), p[1].max(floor), p[2].max(floor));
     let fixed = eig.eigenvectors * Matrix3::from_diagonal(&q) * eig.eigenvectors.transpose();
     let fixed = (fixed + fixed.transpose()) * 0.5;
+    let rule = if pmax > 0.0 { "half the largest" } else { "mass x 1e-4 m^2, for a zero inertia" };
     notes.push(format!(
-        "principal moments [{}, {}, {}] kg m^2 raised to at least {} (half the largest; sinew needs a positive definite inertia obeying the triangle inequality)",
+        "principal moments [{}, {}, {}] kg m^2 raised to at least {} ({rule}; sinew needs a positive definite inertia obeying the triangle inequality)",
         num(p[0]), num(p[1]), num(p[2]), num(floor)
     ));
     (mass_out, fixed, Some(notes.join("; ")))
