@@ -157,10 +157,8 @@ fn flags(tx: &mut Tx<'_>, mu: &Muscle, path: &str, s: &mut String, rigid_ok: boo
             tx.left_out("ignore_tendon_compliance", &mu.name, mu.line, &format!("{path}/ignore_tendon_compliance"), "true: sinew's Thelen2003Muscle has an elastic tendon only (as OpenSim's)");
         }
     }
-    if let Some(b) = p.ignore_passive_fiber_force {
-        if dg {
-            *s += &format!("    ignore_passive_fiber_force: {b}\n");
-        }
+    if let Some(b) = p.ignore_passive_fiber_force.filter(|_| dg) {
+        *s += &format!("    ignore_passive_fiber_force: {b}\n");
     }
     if p.ignore_activation_dynamics == Some(true) {
         tx.left_out("ignore_activation_dynamics", &mu.name, mu.line, &format!("{path}/ignore_activation_dynamics"), "true: sinew's OpenSim muscles always integrate their activation dynamics");
