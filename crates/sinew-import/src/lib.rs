@@ -57,12 +57,14 @@ pub struct Options {
     pub stem: String,
     /// The `.osim` file's name as it is kept beside the outputs (for the README and `import.source`).
     pub source_name: String,
+    /// A picture of the model beside the outputs (e.g. `arm26.png` from `sinew draw`), shown in the README.
+    pub picture: Option<String>,
 }
 
 impl Options {
     /// Strict import (nothing left out), no overlay.
     pub fn new(stem: &str, source_name: &str) -> Self {
-        Options { allow_partial: false, overlay: None, stem: stem.to_string(), source_name: source_name.to_string() }
+        Options { allow_partial: false, overlay: None, stem: stem.to_string(), source_name: source_name.to_string(), picture: None }
     }
 }
 

@@ -23,6 +23,14 @@ pub(crate) fn readme(tx: &Tx<'_>, options: &Options) -> String {
         partial = if tx.allow_partial { " --allow-partial" } else { "" },
         ov = if options.overlay.is_some() { " --overlay overlay.yaml" } else { "" },
     );
+    if let Some(pic) = &options.picture {
+        let _ = writeln!(
+            s,
+            "![{} drawn by sinew draw]({pic})\n\n*`sinew draw {}.yaml`: rigid bones grey, flexible bones blue, muscle paths red. \
+             The world frame is OpenSim's ground, whose y axis is up, so sinew draw's views (along −x and +y) show the model lying along y.*\n",
+            m.name, options.stem
+        );
+    }
     if let Some(c) = &m.credits {
         let _ = writeln!(s, "## Credits (from the .osim file)\n\n{}\n", c.trim());
     }

@@ -36,6 +36,8 @@ pub fn import_command(args: &ImportArgs) -> Result<String> {
     let mut options = Options::new(&stem, &source_name);
     options.allow_partial = args.allow_partial;
     options.overlay = overlay;
+    let picture = format!("{stem}.png");
+    options.picture = args.out.join(&picture).is_file().then_some(picture);
     let out = sinew_import::import_file(&args.model, &options)?;
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
     let yaml_path = args.out.join(format!("{stem}.yaml"));
