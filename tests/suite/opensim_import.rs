@@ -328,3 +328,21 @@ fn overlay_is_merged_and_reimport_is_identical() {
     let e = format!("{:#}", sinew::import::import_command(&args(Some(overlay))).unwrap_err());
     assert!(e.contains("my_overlay.yaml:2: flexible_links[0].link: expected a body of") && e.contains("found `r_femur`"), "{e}");
 }
+
+/// The shipped imported models are what `sinew import` gives today from their
+/// `.osim` and overlay (byte for byte), and they load.
+#[test]
+fn shipped_models_are_current_imports() {
+    for stem in ["arm26", "gait10dof18musc"] {
+        let dir = root().join("models").join(stem);
+        let mut options = sinew_import::Options::new(stem, &format!("{stem}.osim"));
+        options.overlay = Some(sinew_import::Overlay::read(&dir.join("overlay.yaml")).unwrap());
+        options.picture = Some(format!("{stem}.png"));
+        let out = sinew_import::import_file(&dir.join(format!("{stem}.osim")), &options).unwrap_or_else(|e| panic!("{e}"));
+        for (file, text) in [(format!("{stem}.yaml"), &out.yaml), (format!("{stem}.urdf"), &out.urdf), ("README.md".to_string(), &out.readme)] {
+            assert!(std::fs::read_to_string(dir.join(&file)).unwrap() == *text, "models/{stem}/{file} differs from a fresh import: re-run `sinew import`");
+        }
+        let model = sinew_model::load(&dir.join(format!("{stem}.yaml"))).unwrap_or_else(|e| panic!("{e}"));
+        assert!(!model.flexible.is_empty());
+    }
+}
