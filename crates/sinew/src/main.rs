@@ -106,6 +106,8 @@ enum Command {
     Section(sinew::section::SectionArgs),
     /// Translate an OpenSim model (.osim) into a sinew model directory (URDF, YAML, README).
     Import(sinew::import::ImportArgs),
+    /// Parameter studies: run a study file on every core or on Slurm; report, collect, compare (docs/studies.md).
+    Sweep(sinew::sweep::SweepArgs),
 }
 
 /// Print to stdout; a closed pipe (`sinew … | head`) is not an error worth a panic.
@@ -189,5 +191,6 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
         }
         Command::Section(args) => sinew::section::section_command(&args).map(|text| say(&text)),
         Command::Import(args) => sinew::import::import_command(&args).map(|text| say(&text)),
+        Command::Sweep(args) => sinew::sweep::sweep_command(args).map(|text| say(&text)),
     }
 }
