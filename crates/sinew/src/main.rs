@@ -104,6 +104,8 @@ enum Command {
     },
     /// Section properties along a bone from its surface mesh (area, I, J, principal axes, surface points).
     Section(sinew::section::SectionArgs),
+    /// Translate an OpenSim model (.osim) into a sinew model directory (URDF, YAML, README).
+    Import(sinew::import::ImportArgs),
     /// Parameter studies: run a study file on every core or on Slurm; report, collect, compare (docs/studies.md).
     Sweep(sinew::sweep::SweepArgs),
 }
@@ -188,6 +190,7 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
             sinew::modes::modes_command(&model, scenario.as_deref(), free, json).map(|text| say(&text))
         }
         Command::Section(args) => sinew::section::section_command(&args).map(|text| say(&text)),
+        Command::Import(args) => sinew::import::import_command(&args).map(|text| say(&text)),
         Command::Sweep(args) => sinew::sweep::sweep_command(args).map(|text| say(&text)),
     }
 }
