@@ -15,7 +15,7 @@ pub use law::{
 };
 pub use shape::{from_pose, to_pose, Shape};
 pub use spec::{pose_from_xyz_rpy, ContactSpec, EnvObjectSpec, EnvironmentSpec, ShapeSpec};
-pub use points::{MaterialPoints, ROUNDING, SAMPLE_SPACING};
+pub use points::{MaterialPoints, MAX_CELLS, ROUNDING, SAMPLE_SPACING};
 pub use world::{BodyShape, ContactPoint, ContactWorld, EnvObject};
 
 /// Re-export of the rapier (f64) crate whose parry does the geometry.

@@ -30,6 +30,14 @@ pub const SAMPLE_SPACING: f64 = 0.125;
 /// differentiable, so the force is continuous.
 pub const ROUNDING: f64 = 0.25;
 
+/// Most cells of one chain (an edge, a capsule's axis, a rim). An edge far
+/// longer than its rounding radius (a capsule of radius 1 nm, a box one
+/// micrometre thin) would otherwise need more points than memory holds; past
+/// this count the cells grow instead, the chain keeps its total weight
+/// `length/(2r)` and the potential stays conservative, only less smooth along
+/// the edge. No shipped shape comes near it.
+pub const MAX_CELLS: usize = 4096;
+
 /// The material points of one shape in its local frame.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MaterialPoints {
@@ -83,7 +91,7 @@ pub fn rounded_box(half_extents: &Vector3<f64>) -> MaterialPoints {
 pub fn rounded_cylinder(radius: f64, length: f64) -> MaterialPoints {
     let r = ROUNDING * radius.min(0.5 * length);
     let (rho, c) = (radius - r, 0.5 * length - r);
-    let m = ((2.0 * PI * rho / (SAMPLE_SPACING * r)).ceil() as usize).max(8);
+    let m = cells(2.0 * PI * rho, r).max(8);
     let w = 2.0 * PI * rho / m as f64 / (2.0 * r);
     let mut points = Vec::with_capacity(2 * m);
     for z in [-c, c] {
@@ -95,15 +103,22 @@ pub fn rounded_cylinder(radius: f64, length: f64) -> MaterialPoints {
     MaterialPoints { radius: r, points }
 }
 
+/// Cells of at most `SAMPLE_SPACING × r` along a length `len`, at least 1 and
+/// at most [`MAX_CELLS`].
+fn cells(len: f64, r: f64) -> usize {
+    let n = (len / (SAMPLE_SPACING * r)).ceil();
+    if n.is_finite() { (n as usize).clamp(1, MAX_CELLS) } else { MAX_CELLS }
+}
+
 /// The midpoints of the cells of segment `a`–`b` (cells at most
-/// `SAMPLE_SPACING × r` long), weight `cell/(2r)` each; nothing for a
+/// `SAMPLE_SPACING × r` long, at most [`MAX_CELLS`] of them), weight `cell/(2r)` each; nothing for a
 /// zero-length segment.
 fn chain(a: &Vector3<f64>, b: &Vector3<f64>, r: f64, out: &mut Vec<(Vector3<f64>, f64)>) {
     let len = (b - a).norm();
     if len <= 0.0 {
         return;
     }
-    let n = (len / (SAMPLE_SPACING * r)).ceil().max(1.0) as usize;
+    let n = cells(len, r);
     let cell = len / n as f64;
     for j in 0..n {
         let t = (j as f64 + 0.5) / n as f64;

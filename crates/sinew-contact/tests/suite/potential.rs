@@ -178,3 +178,18 @@ fn flat_contacts_carry_the_closed_form_weight() {
         assert!((e / (weight * 2e5 * depth.powf(2.5) / 2.5) - 1.0).abs() < 1e-12);
     }
 }
+
+/// A capsule far thinner than it is long (radius 1 nm, length 0.13 m) would
+/// need 10⁹ cells at the sampling spacing: the chain stops at `MAX_CELLS`
+/// cells and keeps its closed-form total weight `2 + L/(2r)` (two ends of
+/// weight 1, the side `1/(2r)` per metre), to round-off of the sum (1e-12
+/// relative over 4,096 terms).
+#[test]
+fn a_needle_capsule_keeps_its_weight_with_bounded_points() {
+    let (r, l) = (1e-9, 0.13);
+    let m = sinew_contact::points::capsule(r, l);
+    assert_eq!(m.points.len(), 2 + sinew_contact::MAX_CELLS);
+    let total: f64 = m.points.iter().map(|p| p.1).sum();
+    let expected = 2.0 + l / (2.0 * r);
+    assert!((total - expected).abs() <= 1e-12 * expected, "total weight {total}, expected {expected}");
+}
