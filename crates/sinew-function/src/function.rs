@@ -190,6 +190,14 @@ fn find_segment(xs: &[f64], x: f64) -> usize {
     if n < 3 {
         return 0;
     }
+    bisect(xs, x).min(n - 2)
+}
+
+/// OpenSim's bisection over knots `xs` (at least one): the midpoint `k` at
+/// which `xs[k] ≤ x ≤ xs[k+1]` holds or the search stops (bounded to
+/// `2 × usize::BITS` halvings).
+fn bisect(xs: &[f64], x: f64) -> usize {
+    let n = xs.len();
     let (mut i, mut j) = (0usize, n);
     let mut k = 0;
     for _ in 0..(2 * usize::BITS) {
@@ -202,7 +210,7 @@ fn find_segment(xs: &[f64], x: f64) -> usize {
             break;
         }
     }
-    k.min(n - 2)
+    k
 }
 
 /// The SIMM cubic spline (`SimmSpline.cpp`), with its polynomial coefficients.
@@ -418,19 +426,7 @@ fn find_segment_always(xs: &[f64], x: f64) -> usize {
     if n < 2 {
         return 0;
     }
-    let (mut i, mut j) = (0usize, n);
-    let mut k = 0;
-    for _ in 0..(2 * usize::BITS) {
-        k = (i + j) / 2;
-        if x < xs[k] {
-            j = k;
-        } else if k + 1 < n && x > xs[k + 1] {
-            i = k;
-        } else {
-            break;
-        }
-    }
-    k.min(n - 1)
+    bisect(xs, x).min(n - 1)
 }
 
 /// `PiecewiseConstantFunction`: a step at each knot.
